@@ -1,0 +1,193 @@
+// mca: the command-line solver (DESIGN.md "Command-line contract").
+//
+//   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
+//   mca validate SCENE.json [--set KEY=VALUE ...]
+//   mca bench [NAME] [--csv FILE] [--quick]
+//
+// Exit codes: 0 success, 2 invalid input (the message names the field), 3 the run became unstable
+// (the message says where and when; the files written so far stay valid).
+#include "Bench.hpp"
+
+#include "mca/Run.hpp"
+#include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInvalid = 2;
+
+std::string formatDuration(double s) {
+    char buf[32];
+    if (!std::isfinite(s) || s < 0) return "?";
+    if (s < 60) std::snprintf(buf, sizeof buf, "%.0f s", s);
+    else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
+    else std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, (int(s) / 60) % 60);
+    return buf;
+}
+
+// A bar with ETA on a terminal; a plain line every 10 % of the simulated time otherwise.
+class ProgressPrinter {
+public:
+    ProgressPrinter() : tty_(isatty(fileno(stderr)) != 0) {}
+    void operator()(const mca::RunProgress& p) {
+        const double frac = p.endTime > 0 ? std::min(1.0, p.time / p.endTime) : 1.0;
+        const double eta = frac > 0 ? p.wallSeconds * (1 - frac) / frac : NAN;
+        if (tty_) {
+            constexpr int width = 30;
+            const int filled = static_cast<int>(frac * width);
+            std::fprintf(stderr, "\r[%.*s%.*s] %5.1f%%  t = %.4g s  step %lld  %.3g Mas/s  ETA %s   ",
+                         filled, "##############################", width - filled,
+                         "..............................", 100 * frac, p.time,
+                         static_cast<long long>(p.steps), p.automatonStepsPerSecond / 1e6,
+                         formatDuration(eta).c_str());
+            dirty_ = true;
+        } else {
+            const int decile = static_cast<int>(frac * 10 + 1e-9);
+            if (decile <= lastDecile_) return;
+            lastDecile_ = decile;
+            std::fprintf(stderr, "progress %3d%%  t = %.6g s  step %lld  %.3g Mas/s  ETA %s\n",
+                         decile * 10, p.time, static_cast<long long>(p.steps),
+                         p.automatonStepsPerSecond / 1e6, formatDuration(eta).c_str());
+        }
+    }
+    void finish() {
+        if (dirty_) std::fputc('\n', stderr);
+        dirty_ = false;
+    }
+
+private:
+    bool tty_;
+    bool dirty_ = false;
+    int lastDecile_ = -1;
+};
+
+std::string joinTimes(const std::vector<double>& t) {
+    std::string s = "[";
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%s%.17g", k ? "," : "", t[k]);
+        s += buf;
+    }
+    return s + "]";
+}
+
+int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, const std::string& out,
+           bool overwrite, const std::vector<double>& profileTimes) {
+    if (!profileTimes.empty()) overrides.push_back("output.profile_times=" + joinTimes(profileTimes));
+    const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
+    ProgressPrinter printer;
+    mca::RunOptions options;
+    options.outDir = out;
+    options.overwrite = overwrite;
+    options.onProgress = [&](const mca::RunProgress& p) { printer(p); };
+    options.onWarning = [&](const std::string& w) {
+        printer.finish();
+        std::fprintf(stderr, "%s\n", w.c_str());
+    };
+    const mca::RunReport report = mca::runScene(scene, options);
+    printer.finish();
+    const auto& s = report.summary;
+    if (report.status == mca::RunReport::Status::Unstable) {
+        std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), report.message.c_str());
+        if (!out.empty()) std::fprintf(stderr, "mca: results up to the stop are in %s\n", out.c_str());
+        return report.exitCode();
+    }
+    std::printf("%s: completed %lld steps, %zu automata, %.3g s wall, %.3g automaton-steps/s\n",
+                scenePath.c_str(), static_cast<long long>(s["steps"].get<std::int64_t>()),
+                s["automata"].get<std::size_t>(), s["wall_seconds"].get<double>(),
+                s["automaton_steps_per_second"].get<double>());
+    auto num = [&](const char* key) {
+        return s[key].is_number() ? s[key].get<double>() : NAN;
+    };
+    std::printf("  wave_speed %.6g m/s, first_plateau_stress %.6g Pa, stair_period %.6g s\n",
+                num("wave_speed"), num("first_plateau_stress"), num("stair_period"));
+    if (!out.empty()) std::printf("  results in %s\n", out.c_str());
+    return kExitOk;
+}
+
+int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides) {
+    const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
+    const auto sim = mca::buildSimulation(scene);
+    const double steps = scene.solver.endTime / sim->dt();
+    std::printf("%s: valid %s scene \"%s\": %zu automata, %zu pairs, dt = %.4g s, about %.3g steps\n",
+                scenePath.c_str(), mca::toString(scene.type), scene.name.c_str(),
+                sim->automata.size(), sim->pairs.size(), sim->dt(), steps);
+    if (steps > scene.solver.maxStepsGuard) {
+        std::fprintf(stderr, "mca: %s: solver.end_time needs about %.3g steps, more than solver.max_steps = %.3g\n",
+                     scenePath.c_str(), steps, scene.solver.maxStepsGuard);
+        return kExitInvalid;
+    }
+    return kExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"mca: Movable Cellular Automaton solver for high-rate loading (MCA Studio)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "mca 0.1.0");
+
+    std::string scenePath, outDir, csvPath, benchName;
+    std::vector<std::string> overrides;
+    std::vector<double> profileTimes;
+    bool overwrite = false, quick = false;
+    int threads = 0;
+
+    CLI::App* run = app.add_subcommand("run", "Run a scene to its end time");
+    run->add_option("scene", scenePath, "Scene file (JSON)")->required();
+    run->add_option("--out", outDir, "Directory for scene.json, summary.json, history.csv");
+    run->add_option("--set", overrides, "Override a scene field by dotted path: KEY=VALUE")
+        ->allow_extra_args(false);
+    run->add_option("--threads", threads, "Solver threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    run->add_option("--profile-times", profileTimes,
+                    "Write the chain's velocity profile at these times (s) to profiles.csv")
+        ->delimiter(',')
+        ->check(CLI::Range(0.0, 1e3));
+    run->add_flag("--overwrite", overwrite, "Replace the results of an earlier run in --out");
+
+    CLI::App* validate = app.add_subcommand("validate", "Check a scene without running it");
+    validate->add_option("scene", scenePath, "Scene file (JSON)")->required();
+    validate->add_option("--set", overrides, "Override a scene field by dotted path: KEY=VALUE")
+        ->allow_extra_args(false);
+
+    CLI::App* bench = app.add_subcommand("bench", "Run benchmark suites and print their tables");
+    bench->add_option("name", benchName, "Suite: " + mca::bench::suiteNames() + " (default: all)");
+    bench->add_option("--csv", csvPath, "Also write the table as CSV to this file");
+    bench->add_flag("--quick", quick, "Fewer and smaller cases (a smoke run)");
+    bench->add_option("--threads", threads, "Solver threads")->check(CLI::Range(1, 1024));
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? kExitOk : kExitInvalid;
+    }
+    if (threads > 0) omp_set_num_threads(threads);
+
+    try {
+        if (*run) return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes);
+        if (*validate) return cmdValidate(scenePath, overrides);
+        if (*bench) return mca::bench::run(benchName, csvPath, quick);
+    } catch (const mca::SceneError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitInvalid;
+    } catch (const mca::RunSetupError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitInvalid;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mca: internal error: %s\n", e.what());
+        return 1;
+    }
+    return kExitOk;
+}

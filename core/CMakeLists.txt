@@ -1,0 +1,25 @@
+# mca_core: the MCA solver. No Qt, no VTK.
+
+# The material library is embedded so that the solver needs no resource path at run time.
+set(MCA_MATERIALS_JSON ${MCA_RESOURCE_DIR}/materials.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MCA_MATERIALS_JSON})
+file(READ ${MCA_MATERIALS_JSON} MCA_MATERIALS_TEXT)
+configure_file(src/EmbeddedResources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedResources.cpp @ONLY)
+
+add_library(mca_core
+  src/SceneIO.cpp
+  src/MaterialLibrary.cpp
+  src/Simulation.cpp
+  src/SceneBuilder.cpp
+  src/ChainProbe.cpp
+  src/Run.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedResources.cpp
+)
+target_include_directories(mca_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mca_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                                      OpenMP::OpenMP_CXX Threads::Threads)
+if(MCA_EXPENSIVE_CHECKS)
+  target_compile_definitions(mca_core PUBLIC MCA_EXPENSIVE_CHECKS=1)
+endif()
+mca_set_warnings(mca_core)

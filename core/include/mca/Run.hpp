@@ -1,0 +1,56 @@
+// Run: runs a scene to its end time, records what the scene measures and writes the run's files.
+//
+// Used by the command-line solver and the benchmarks (and later by the GUI's runner thread).
+// Files in the output directory (all optional: an empty outDir writes nothing):
+//   scene.json    the resolved scene, written first;
+//   history.csv   time series, one row per output step (header row, SI units in the names);
+//   profiles.csv  the chain's velocity profile at output.profile_times;
+//   summary.json  the run's key results and cost, written last.
+// Each file is written under a ".partial" name and renamed when complete, so a file with its final
+// name is whole. After an instability the files hold everything up to the stop and summary.json
+// says "status": "unstable" with where, when and why.
+#pragma once
+
+#include "mca/SceneDesc.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace mca {
+
+struct RunProgress {
+    double time = 0.0, endTime = 0.0; // s
+    std::int64_t steps = 0;
+    double wallSeconds = 0.0;
+    double automatonStepsPerSecond = 0.0;
+};
+
+struct RunOptions {
+    std::string outDir;  // "" writes no files
+    bool overwrite = false; // replace the results of an earlier run in outDir
+    std::function<void(const RunProgress&)> onProgress; // about every 0.2 s of wall time
+    std::function<void(const std::string&)> onWarning;  // e.g. the capped-branch warning
+};
+
+struct RunReport {
+    enum class Status { Completed, Unstable } status = Status::Completed;
+    std::string message;     // the instability's message when unstable
+    nlohmann::json summary;  // what summary.json holds
+    int exitCode() const { return status == Status::Completed ? 0 : 3; }
+};
+
+// Thrown for problems with the output directory (exists with results, cannot be written) and for
+// scenes that cannot run (too many steps); the CLI maps it to exit code 2.
+class RunSetupError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Checks that outDir can receive this run's files (creating it), before anything is computed.
+void prepareOutputDir(const std::string& outDir, bool overwrite);
+
+RunReport runScene(const SceneDesc& scene, const RunOptions& options);
+
+} // namespace mca

@@ -1,0 +1,129 @@
+// Simulation: one MCA run's state and its time step, as an ordered list of named stages.
+//
+// step() reads top to bottom as PHYSICS.md section 5: half-kick and drift, pair kinematics, pair
+// response, forces, half-kick and boundary conditions. The stage list is composed by the
+// SceneBuilder from what the scene needs: a stage a scene does not use is not in the list (the 1D
+// chain has no shear, rotation, plasticity, fracture or contact stage). Each stage is timed.
+//
+// The stable time step (PHYSICS.md 5) is recomputed every `dtUpdateInterval` steps from the current
+// largest tangent modulus K'; it shrinks at once and never grows by more than 5 % per update.
+//
+// Numerical trouble (a non-finite velocity, an automaton volume at or below zero, an energy
+// blow-up) stops the run: step() then does nothing and instability() says where, when and what.
+#pragma once
+
+#include "mca/SceneDesc.hpp"
+#include "mca/State.hpp"
+#include "mca/VolumeResponse.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mca {
+
+struct MaterialModel {
+    std::string name;
+    double density = 0.0;  // rho0, kg/m^3
+    double c0 = 0.0;       // bulk sound speed, m/s
+    double shearModulus = 0.0;
+    VolumeResponse response;
+};
+
+struct Instability {
+    enum class Kind { NonFinite, VolumeCollapse, EnergyBlowUp } kind;
+    std::int64_t automaton = -1; // index of the automaton where it was found
+    std::int64_t step = 0;
+    double time = 0.0;           // s
+    std::string quantity;        // e.g. "velocity", "volumetric strain", "total energy"
+    double value = 0.0;
+    std::string message() const;
+};
+
+struct EnergyBalance {
+    double kinetic = 0.0;        // J (per unit thickness where 2D)
+    double elastic = 0.0;        // J, stored in pair cells
+    double viscous = 0.0;        // J dissipated by the artificial viscosity so far
+    double boundaryWork = 0.0;   // J done on the system by prescribed-velocity automata so far
+    double initial = 0.0;        // J, kinetic + elastic at t = 0
+    double mechanical() const { return kinetic + elastic; }
+    // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
+    double relativeError() const;
+};
+
+class Simulation {
+public:
+    using StageFn = void (Simulation::*)();
+    struct Stage {
+        const char* name;
+        StageFn run;
+        double seconds = 0.0; // accumulated wall time
+    };
+
+    struct Config {
+        double referenceSize = 0.5e-3;  // d0, m
+        double timeStepFactor = 0.3;
+        int dtUpdateInterval = 10;
+        ViscosityDesc viscosity;
+        double energyBlowUpFactor = 2.0; // stop when E_mech > factor * (E0 + W_b) + slack
+    };
+
+    Automata automata;
+    Pairs pairs;
+    std::vector<MaterialModel> materials;
+    std::vector<Stage> stages;
+    Config config;
+
+    // Stage functions (composed into `stages` by the SceneBuilder).
+    void stageHalfKickDrift();
+    void stagePairKinematics1D();
+    void stagePairResponse1D();
+    void stagePairForces1D();
+    void stageHalfKickBoundaries();
+
+    // Called once after the state is built: forces at t = 0, first dt, initial energy.
+    void initialise();
+    void step();
+
+    double time() const { return time_; }
+    std::int64_t steps() const { return steps_; }
+    double dt() const { return dt_; }
+    double stableDt() const { return dtStable_; }
+    bool stopped() const { return instability_.has_value(); }
+    const std::optional<Instability>& instability() const { return instability_; }
+
+    // Kinetic and elastic energy now, with the running dissipation and boundary work.
+    EnergyBalance energy() const;
+    // Number of automata that have entered the capped branch of the shock adiabat at least once.
+    std::int64_t cappedAutomata() const { return cappedCount_; }
+    // The first capped-branch entry as a message ("" while none), for the one warning of a run.
+    const std::string& cappedWarning() const { return cappedWarning_; }
+
+    // Central specific force of pair k (Pa, tension positive) as applied in the last step.
+    double pairStress(std::size_t k) const { return pairs.sigma[k]; }
+
+private:
+    void updateTimeStep();
+    void checkEnergy();
+    void stop(Instability::Kind kind, std::int64_t automaton, std::string quantity, double value,
+              double at);
+    double drivenPower() const; // power done on the system by the driven automata, W
+
+    double time_ = 0.0;
+    double dt_ = 0.0;
+    double dtStable_ = 0.0;
+    std::int64_t steps_ = 0;
+    double maxCompressionRate_ = 0.0; // max |eps_rate| over compressing cells in the last step
+    double viscousWork_ = 0.0;
+    double viscousPower_ = 0.0; // W absorbed by the viscosity in the last step
+    double boundaryWork_ = 0.0;
+    double lastDrivenPower_ = 0.0;
+    double initialEnergy_ = 0.0;
+    std::int64_t cappedCount_ = 0;
+    std::string cappedWarning_;
+    std::optional<Instability> instability_;
+    std::vector<std::int32_t> driven_; // prescribed-velocity automata, built in initialise()
+};
+
+} // namespace mca

@@ -1,0 +1,707 @@
+// SceneIO: reads a JSON scene (schema version 1) into a SceneDesc, checking every field, and writes
+// a resolved SceneDesc back as JSON.
+//
+// The order of work is fixed: read the text, reject empty or malformed JSON and duplicate keys,
+// apply the "--set" overrides to the raw document, then validate. Validation stops at the first
+// problem and throws a SceneError whose message names the dotted path of the field, the value found
+// (as JSON) and what is allowed; the same ranges are documented in docs/scene-format.md, which is
+// the reference for every key (keep the two in step: tst_SceneIO checks the keys).
+//
+// Within an object, unknown keys are reported first (a misspelt key is a better message than the
+// "required field is missing" it would otherwise cause), then the fields in schema order. At the
+// top level an invalid schema_version comes first of all, since it says how to read the rest.
+// Keys starting with '_' are comments everywhere and are dropped.
+#include "mca/SceneIO.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string_view>
+#include <system_error>
+
+namespace mca {
+
+const char* toString(ResponseLaw law) {
+    switch (law) {
+    case ResponseLaw::Linear:
+        return "linear";
+    case ResponseLaw::ShockAdiabat:
+        return "shock_adiabat";
+    }
+    return "unknown";
+}
+
+const char* toString(SceneType type) {
+    switch (type) {
+    case SceneType::Chain:
+        return "chain";
+    }
+    return "unknown";
+}
+
+namespace {
+
+// ordered_json keeps the document's key order, so "the first error" is the first in the file.
+using Json = nlohmann::ordered_json;
+
+constexpr std::size_t kMaxShownValue = 60;       // characters of a value quoted in a message
+constexpr std::size_t kMaxFileBytes = 64u << 20; // a scene is a few kB; refuse /dev/zero & co.
+
+// An allowed interval lo <= x <= hi (or lo < x <= hi when loOpen), in the unit shown.
+struct Range {
+    double lo;
+    double hi;
+    bool loOpen;
+    const char* unit;
+};
+
+// The allowed ranges of schema version 1; docs/scene-format.md states the same numbers.
+constexpr Range kDensity{1.0, 1e5, false, "kg/m^3"};
+constexpr Range kSoundSpeed{1.0, 3e4, false, "m/s"};
+constexpr Range kSlope{0.0, 10.0, false, ""};
+constexpr Range kShearModulus{0.0, 2e12, false, "Pa"};
+constexpr Range kYieldStress{0.0, 1e12, true, "Pa"};
+constexpr Range kAutomata{2.0, 1e7, false, ""};
+constexpr Range kVelocity{-1e4, 1e4, false, "m/s"};
+constexpr Range kCrossSection{0.0, 1e6, true, "m^2"};
+constexpr Range kAutomatonSize{1e-9, 10.0, false, "m"};
+constexpr Range kTimeStepFactor{0.0, 1.0, true, ""};
+constexpr Range kEndTime{0.0, 1e3, true, "s"};
+constexpr Range kViscosity{0.0, 10.0, false, ""};
+constexpr Range kUpdateInterval{1.0, 1e6, false, ""};
+constexpr Range kTangentRatio{2.0, 1e4, false, ""};
+constexpr Range kMaxSteps{1.0, 1e12, false, ""};
+constexpr Range kTime{0.0, 1e3, false, "s"};
+
+bool inRange(double x, const Range& r) {
+    // Written so that NaN is out of range.
+    return (r.loOpen ? x > r.lo : x >= r.lo) && x <= r.hi;
+}
+
+// A number as people write it, and as short as still reads back to the same double: 100000,
+// 0.06, 2e12, 1e-9, -2700. Used for bounds and for the values quoted in messages (nlohmann would
+// write 3e12 as 3000000000000.0).
+std::string formatNumber(double x) {
+    if (x == std::floor(x) && std::fabs(x) <= 1e7) return std::to_string(static_cast<long long>(x));
+    char buf[40];
+    for (int precision = 1; precision <= 17; ++precision) {
+        std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+        if (std::strtod(buf, nullptr) == x) break;
+    }
+    std::string s(buf);
+    const auto e = s.find('e');
+    if (e == std::string::npos) return s;
+    // "%g" gives "1e+12" and "1e-09"; write "1e12" and "1e-9".
+    const bool negative = s[e + 1] == '-';
+    std::string digits = s.substr(e + 2);
+    digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
+    return s.substr(0, e) + "e" + (negative ? "-" : "") + digits;
+}
+
+std::string rangeText(std::string_view name, const Range& r) {
+    std::string s = formatNumber(r.lo) + (r.loOpen ? " < " : " <= ") + std::string(name) +
+                    " <= " + formatNumber(r.hi);
+    if (*r.unit) s += std::string(" ") + r.unit;
+    return s;
+}
+
+// The value as JSON, cut to kMaxShownValue characters (never inside a UTF-8 sequence).
+std::string shown(const Json& v) {
+    if (v.is_number_float()) return formatNumber(v.get<double>()); // JSON can hold no NaN/inf
+    std::string s = v.dump(-1, ' ', false, Json::error_handler_t::replace);
+    if (s.size() <= kMaxShownValue) return s;
+    std::size_t cut = kMaxShownValue - 3;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+    return s.substr(0, cut) + "...";
+}
+
+const char* typeName(const Json& v) {
+    switch (v.type()) {
+    case Json::value_t::null:
+        return "null";
+    case Json::value_t::boolean:
+        return "boolean";
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float:
+        return "number";
+    case Json::value_t::string:
+        return "string";
+    case Json::value_t::array:
+        return "array";
+    case Json::value_t::object:
+        return "object";
+    default:
+        return "value";
+    }
+}
+
+std::string join(const std::string& path, std::string_view key) {
+    return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string quotedList(const std::vector<std::string>& values) {
+    std::string s;
+    for (const auto& v : values) s += (s.empty() ? "\"" : ", \"") + v + "\"";
+    return s;
+}
+
+std::vector<std::string> presetNames() {
+    std::vector<std::string> names;
+    for (const auto& [name, m] : materialPresets()) names.push_back(name);
+    return names;
+}
+
+std::string presetList() {
+    std::string s;
+    for (const auto& name : presetNames()) s += (s.empty() ? "" : ", ") + name;
+    return s;
+}
+
+bool isComment(std::string_view key) {
+    return key.starts_with('_');
+}
+
+// First pass over the text: finds the first syntax error with its byte position (the DOM parser
+// throws some errors, such as number overflow, without one) and the first duplicate key, which
+// the DOM parser would silently resolve to the last value.
+class PreParse : public nlohmann::json_sax<Json> {
+public:
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t&) override { return value(); }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override {
+        frames_.push_back({true, {}, {}, 0});
+        return true;
+    }
+    bool key(string_t& k) override {
+        Frame& f = frames_.back();
+        f.key = k;
+        if (!f.keys.insert(k).second) {
+            duplicatePath = currentPath();
+            return false;
+        }
+        return true;
+    }
+    bool end_object() override { return end(); }
+    bool start_array(std::size_t) override {
+        frames_.push_back({false, {}, {}, 0});
+        return true;
+    }
+    bool end_array() override { return end(); }
+    bool parse_error(std::size_t position, const std::string&,
+                     const nlohmann::detail::exception& ex) override {
+        errorPosition = position;
+        errorWhat = ex.what();
+        return false;
+    }
+
+    std::optional<std::string> duplicatePath;
+    std::optional<std::size_t> errorPosition; // nlohmann's chars_read_total, 1-based
+    std::string errorWhat;
+
+private:
+    struct Frame {
+        bool object;
+        std::set<std::string> keys; // seen so far in this object
+        std::string key;            // current key (objects)
+        std::size_t index;          // current element (arrays)
+    };
+    std::vector<Frame> frames_;
+
+    bool value() {
+        if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+        return true;
+    }
+    bool end() {
+        frames_.pop_back();
+        return value();
+    }
+    std::string currentPath() const {
+        std::string path;
+        for (const Frame& f : frames_)
+            path = join(path, f.object ? f.key : std::to_string(f.index));
+        return path;
+    }
+};
+
+// "line L, column C" of a 1-based byte position, counted as nlohmann does (the column of the last
+// character read; past the end for "unexpected end of input").
+std::string lineColumn(const std::string& text, std::size_t position) {
+    const std::size_t at = std::min(position > 0 ? position - 1 : 0, text.size());
+    std::size_t line = 1;
+    std::size_t lineStart = 0;
+    for (std::size_t i = 0; i < at; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            lineStart = i + 1;
+        }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(at - lineStart + 1);
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at line 3,
+// column 5: " prefix, plus a hint for the commonest mistake.
+std::string shortReason(std::string what) {
+    if (what.starts_with('[')) {
+        const auto close = what.find("] ");
+        if (close != std::string::npos) what.erase(0, close + 2);
+    }
+    if (what.starts_with("parse error at line ")) {
+        const auto colon = what.find(": ");
+        if (colon != std::string::npos) what.erase(0, colon + 2);
+    }
+    const bool missingComma = what.find("unexpected") != std::string::npos &&
+                              what.find("end of input") == std::string::npos &&
+                              (what.find("expected '}'") != std::string::npos ||
+                               what.find("expected ']'") != std::string::npos);
+    if (missingComma) what += " (is a comma missing before it?)";
+    return what;
+}
+
+std::string readFile(const std::string& path) {
+    const auto cannotRead = [&](int err) {
+        throw SceneError("", path + ": cannot read the file: " +
+                                 std::generic_category().message(err ? err : EIO));
+    };
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) cannotRead(EISDIR);
+    struct Closer {
+        void operator()(std::FILE* f) const { std::fclose(f); }
+    };
+    errno = 0;
+    const std::unique_ptr<std::FILE, Closer> file(std::fopen(path.c_str(), "rb"));
+    if (!file) cannotRead(errno);
+    std::string text;
+    char buf[1 << 16];
+    for (;;) {
+        const std::size_t n = std::fread(buf, 1, sizeof buf, file.get());
+        text.append(buf, n);
+        if (text.size() > kMaxFileBytes)
+            throw SceneError("", path + ": the file is too large for a scene (over 64 MiB)");
+        if (n < sizeof buf) {
+            if (std::ferror(file.get())) cannotRead(errno);
+            break;
+        }
+    }
+    return text;
+}
+
+// Everything that needs the origin for its messages.
+class SceneReader {
+public:
+    explicit SceneReader(std::string origin) : origin_(std::move(origin)) {}
+
+    [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+        throw SceneError(path, origin_ + ": " + message);
+    }
+
+    Json parseDocument(const std::string& text) const {
+        if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+            fail("", "the file is empty; a scene is a JSON object with \"schema_version\" and "
+                     "\"type\"");
+        PreParse pre;
+        Json::sax_parse(text, &pre);
+        if (pre.errorPosition)
+            fail("", lineColumn(text, *pre.errorPosition) +
+                         ": malformed JSON: " + shortReason(pre.errorWhat));
+        if (pre.duplicatePath)
+            fail(*pre.duplicatePath,
+                 *pre.duplicatePath + ": duplicate key; a key may appear only once in an object");
+        Json doc;
+        try {
+            doc = Json::parse(text);
+        } catch (const Json::exception& e) { // not expected after the first pass
+            fail("", "malformed JSON: " + shortReason(e.what()));
+        }
+        if (!doc.is_object()) fail("", "the document is not a JSON object");
+        return doc;
+    }
+
+    // "a.b.c=value" (see SceneIO.hpp): sets one field of the raw document.
+    void applyOverride(Json& doc, const std::string& assignment) const {
+        const std::string what = "override \"" + assignment + "\"";
+        const auto eq = assignment.find('=');
+        if (eq == std::string::npos)
+            fail("", what + ": expected path=value, e.g. chain.automata=400");
+        const std::string path = assignment.substr(0, eq);
+        if (path.empty())
+            fail("", what + ": the path before '=' is empty; expected path=value, e.g. "
+                            "chain.automata=400");
+        std::vector<std::string> segments;
+        for (std::size_t start = 0;;) {
+            const auto dot = path.find('.', start);
+            segments.push_back(path.substr(start, dot - start));
+            if (segments.back().empty())
+                fail(path, what + ": empty segment in the path \"" + path + "\"");
+            if (dot == std::string::npos) break;
+            start = dot + 1;
+        }
+
+        Json* node = &doc;
+        std::string at; // dotted path of *node
+        for (const std::string& seg : segments) {
+            const std::string next = join(at, seg);
+            if (node->is_null()) *node = Json::object(); // create missing intermediate objects
+            if (node->is_array()) {
+                const bool digits = seg.find_first_not_of("0123456789") == std::string::npos;
+                if (!digits)
+                    fail(next, what + ": " + at + " is an array; \"" + seg +
+                                   "\" is not an element index");
+                const std::size_t size = node->size();
+                // Indices longer than 9 digits cannot be in range; avoid stoul overflow.
+                const std::size_t index = seg.size() > 9 ? size : std::stoul(seg);
+                if (index >= size)
+                    fail(next, what + ": " + next + ": index out of range; " + at + " has " +
+                                   std::to_string(size) + " element" + (size == 1 ? "" : "s"));
+                node = &(*node)[index];
+            } else if (node->is_object()) {
+                node = &(*node)[seg];
+            } else {
+                fail(at,
+                     what + ": " + at + " is a " + typeName(*node) + ", not an object or an array");
+            }
+            at = next;
+        }
+        const std::string valueText = assignment.substr(eq + 1);
+        Json value = Json::parse(valueText, nullptr, false);
+        *node = value.is_discarded() ? Json(valueText) : std::move(value);
+    }
+
+    SceneDesc read(const Json& doc) const {
+        SceneDesc s;
+        // schema_version first: a file of another version is not worth reading further.
+        if (doc.contains("schema_version"))
+            s.schemaVersion = schemaVersion(doc.at("schema_version"));
+        checkKeys(doc, "",
+                  {"schema_version", "type", "name", "description", "materials", "chain", "solver",
+                   "output"});
+        if (!doc.contains("schema_version"))
+            missing("schema_version", "the integer " + std::to_string(kSchemaVersion));
+        choice(doc, "", "type", {"chain"}, std::nullopt);
+        s.type = SceneType::Chain; // the only type of schema version 1
+        s.name = stringField(doc, "", "name", "");
+        s.description = stringField(doc, "", "description", "");
+        readMaterials(doc, s);
+        readChain(object(doc, "", "chain", "an object; required when type is \"chain\""), s);
+        readSolver(object(doc, "", "solver", "an object with at least \"end_time\""), s.solver);
+        if (const Json* out = object(doc, "", "output")) readOutput(*out, s.output);
+        return s;
+    }
+
+private:
+    std::string origin_;
+
+    [[noreturn]] void missing(const std::string& path, const std::string& allowed) const {
+        fail(path, path + ": required field is missing (" + allowed + ")");
+    }
+    [[noreturn]] void wrongType(const std::string& path, const Json& v,
+                                const std::string& expected) const {
+        fail(path,
+             path + " = " + shown(v) + ": wrong type (" + typeName(v) + "); expected " + expected);
+    }
+    [[noreturn]] void notAllowed(const std::string& path, const Json& v,
+                                 const std::string& allowed) const {
+        fail(path, path + " = " + shown(v) + ": not allowed; allowed values: " + allowed);
+    }
+
+    void checkKeys(const Json& obj, const std::string& path,
+                   std::initializer_list<std::string_view> allowed) const {
+        for (const auto& item : obj.items()) {
+            const std::string& key = item.key();
+            if (isComment(key)) continue;
+            bool known = false;
+            for (const auto a : allowed) known = known || key == a;
+            if (known) continue;
+            std::string list;
+            for (const auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+            fail(join(path, key), join(path, key) + ": unknown key; allowed keys: " + list);
+        }
+    }
+
+    static const Json* field(const Json& obj, const std::string& key) {
+        const auto it = obj.find(key);
+        return it == obj.end() ? nullptr : &*it;
+    }
+
+    double numberValue(const Json& v, const std::string& path, std::string_view name,
+                       const Range& r) const {
+        if (!v.is_number()) wrongType(path, v, "a number"); // booleans are not numbers
+        const double x = v.get<double>();
+        if (!inRange(x, r))
+            fail(path, path + " = " + shown(v) + ": out of range; allowed " + rangeText(name, r));
+        return x;
+    }
+
+    // `hint` is appended to the "required field is missing" explanation.
+    double number(const Json& obj, const std::string& path, const std::string& key, const Range& r,
+                  std::optional<double> fallback, const std::string& hint = "") const {
+        const Json* v = field(obj, key);
+        if (!v) {
+            if (!fallback) missing(join(path, key), "a number, " + rangeText(key, r) + hint);
+            return *fallback;
+        }
+        return numberValue(*v, join(path, key), key, r);
+    }
+
+    // An integer field accepts 100 and 100.0 but not 100.5. Ranges stay far below 2^53, so the
+    // double holds every allowed value exactly.
+    int integer(const Json& obj, const std::string& path, const std::string& key, const Range& r,
+                std::optional<int> fallback) const {
+        const std::string p = join(path, key);
+        const Json* v = field(obj, key);
+        if (!v) {
+            if (!fallback) missing(p, "an integer, " + rangeText(key, r));
+            return *fallback;
+        }
+        if (!v->is_number()) wrongType(p, *v, "an integer");
+        const double x = v->get<double>();
+        if (v->is_number_float() && std::isfinite(x) && x != std::floor(x))
+            fail(p, p + " = " + shown(*v) + ": must be an integer; allowed " + rangeText(key, r));
+        if (!inRange(x, r))
+            fail(p, p + " = " + shown(*v) + ": out of range; allowed " + rangeText(key, r));
+        return static_cast<int>(x);
+    }
+
+    int schemaVersion(const Json& v) const {
+        const std::string p = "schema_version";
+        if (!v.is_number()) wrongType(p, v, "an integer");
+        if (v.get<double>() != kSchemaVersion)
+            notAllowed(p, v,
+                       std::to_string(kSchemaVersion) + " (the schema version this build reads)");
+        return kSchemaVersion;
+    }
+
+    std::string stringField(const Json& obj, const std::string& path, const std::string& key,
+                            const std::string& fallback) const {
+        const Json* v = field(obj, key);
+        if (!v) return fallback;
+        if (!v->is_string()) wrongType(join(path, key), *v, "a string");
+        return v->get<std::string>();
+    }
+
+    // A string that must be one of `allowed`.
+    std::string choice(const Json& obj, const std::string& path, const std::string& key,
+                       const std::vector<std::string>& allowed,
+                       const std::optional<std::string>& fallback) const {
+        const std::string p = join(path, key);
+        const Json* v = field(obj, key);
+        if (!v) {
+            if (!fallback) missing(p, "allowed values: " + quotedList(allowed));
+            return *fallback;
+        }
+        if (!v->is_string()) wrongType(p, *v, "a string");
+        const auto s = v->get<std::string>();
+        for (const auto& a : allowed)
+            if (s == a) return s;
+        notAllowed(p, *v, quotedList(allowed));
+    }
+
+    // An object field: nullptr when absent and optional (`requiredWhat` empty).
+    const Json* object(const Json& obj, const std::string& path, const std::string& key,
+                       const std::string& requiredWhat = "") const {
+        const Json* v = field(obj, key);
+        if (!v) {
+            if (!requiredWhat.empty()) missing(join(path, key), requiredWhat);
+            return nullptr;
+        }
+        if (!v->is_object()) wrongType(join(path, key), *v, "an object");
+        return v;
+    }
+
+    void readMaterials(const Json& doc, SceneDesc& s) const {
+        const Json* materials = object(doc, "", "materials");
+        if (!materials) return;
+        for (const auto& item : materials->items()) {
+            const std::string& key = item.key();
+            if (isComment(key)) continue;
+            const std::string path = "materials." + key;
+            // The name is a segment of dotted paths (materials.NAME.density, --set).
+            if (key.empty() || key.find('.') != std::string::npos)
+                fail(path, "materials: \"" + key +
+                               "\": a material name must be non-empty and "
+                               "contain no '.'");
+            if (!item.value().is_object()) wrongType(path, item.value(), "an object");
+            s.materials[key] = readMaterial(item.value(), key, path);
+        }
+    }
+
+    // The override rule: fields given replace the preset's; the preset is "preset", else the key
+    // itself when it names one (so that --set materials.steel.density=8000 works on a scene that
+    // only names "steel"), else none and every numeric field is required.
+    MaterialDesc readMaterial(const Json& obj, const std::string& key,
+                              const std::string& path) const {
+        checkKeys(obj, path,
+                  {"preset", "description", "density", "c0", "b", "shear_modulus", "yield_stress"});
+        const auto& presets = materialPresets();
+        std::string preset;
+        if (field(obj, "preset"))
+            preset = choice(obj, path, "preset", presetNames(), std::nullopt);
+        else if (presets.count(key))
+            preset = key;
+
+        MaterialDesc m;
+        if (!preset.empty()) m = presets.at(preset);
+        m.name = key;
+        m.preset = preset;
+        const auto base = [&](double presetValue) {
+            return preset.empty() ? std::nullopt : std::optional<double>(presetValue);
+        };
+        const std::string hint =
+            preset.empty() ? "; \"" + key +
+                                 "\" is not a preset, so without \"preset\" all of density, c0, "
+                                 "b, shear_modulus and yield_stress are required"
+                           : "";
+        m.density = number(obj, path, "density", kDensity, base(m.density), hint);
+        m.c0 = number(obj, path, "c0", kSoundSpeed, base(m.c0), hint);
+        m.b = number(obj, path, "b", kSlope, base(m.b), hint);
+        m.shearModulus =
+            number(obj, path, "shear_modulus", kShearModulus, base(m.shearModulus), hint);
+        m.yieldStress = number(obj, path, "yield_stress", kYieldStress, base(m.yieldStress), hint);
+        m.description = stringField(obj, path, "description", m.description);
+        return m;
+    }
+
+    void readChain(const Json* chain, SceneDesc& s) const {
+        const std::string path = "chain";
+        checkKeys(*chain, path,
+                  {"automata", "material", "driven_velocity", "cross_section", "right_end"});
+        ChainDesc& c = s.chain;
+        c.automata = integer(*chain, path, "automata", kAutomata, std::nullopt);
+
+        const std::string allowedMaterials =
+            "a key of \"materials\" or a preset (" + presetList() + ")";
+        const Json* material = field(*chain, "material");
+        if (!material) missing("chain.material", allowedMaterials);
+        if (!material->is_string()) wrongType("chain.material", *material, "a string");
+        c.material = material->get<std::string>();
+        if (!s.materials.count(c.material)) {
+            const auto preset = materialPresets().find(c.material);
+            if (preset == materialPresets().end())
+                fail("chain.material", "chain.material = " + shown(*material) +
+                                           ": unknown material; allowed: " + allowedMaterials);
+            s.materials[c.material] = preset->second; // name == preset == the key
+        }
+
+        c.drivenVelocity = number(*chain, path, "driven_velocity", kVelocity, std::nullopt);
+        c.crossSection = number(*chain, path, "cross_section", kCrossSection, 1.0);
+        c.rightEnd = choice(*chain, path, "right_end", {"fixed", "free"}, "fixed") == "free"
+                         ? ChainDesc::RightEnd::Free
+                         : ChainDesc::RightEnd::Fixed;
+    }
+
+    void readSolver(const Json* solver, SolverDesc& d) const {
+        const std::string path = "solver";
+        checkKeys(*solver, path,
+                  {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
+                   "time_step_update_interval", "capped_tangent_ratio", "max_steps"});
+        const SolverDesc defaults;
+        d.automatonSize =
+            number(*solver, path, "automaton_size", kAutomatonSize, defaults.automatonSize);
+        d.timeStepFactor =
+            number(*solver, path, "time_step_factor", kTimeStepFactor, defaults.timeStepFactor);
+        d.endTime = number(*solver, path, "end_time", kEndTime, std::nullopt);
+        d.response = choice(*solver, path, "response", {"linear", "shock_adiabat"},
+                            "shock_adiabat") == "linear"
+                         ? ResponseLaw::Linear
+                         : ResponseLaw::ShockAdiabat;
+        if (const Json* v = object(*solver, path, "viscosity")) {
+            const std::string vpath = "solver.viscosity";
+            checkKeys(*v, vpath, {"quadratic", "linear"});
+            d.viscosity.quadratic =
+                number(*v, vpath, "quadratic", kViscosity, defaults.viscosity.quadratic);
+            d.viscosity.linear = number(*v, vpath, "linear", kViscosity, defaults.viscosity.linear);
+        }
+        d.timeStepUpdateInterval = integer(*solver, path, "time_step_update_interval",
+                                           kUpdateInterval, defaults.timeStepUpdateInterval);
+        d.cappedTangentRatio = number(*solver, path, "capped_tangent_ratio", kTangentRatio,
+                                      defaults.cappedTangentRatio);
+        d.maxStepsGuard = number(*solver, path, "max_steps", kMaxSteps, defaults.maxStepsGuard);
+    }
+
+    void readOutput(const Json& out, OutputDesc& o) const {
+        const std::string path = "output";
+        checkKeys(out, path, {"history_interval", "profile_times"});
+        o.historyInterval = number(out, path, "history_interval", kTime, 0.0);
+        if (const Json* times = field(out, "profile_times")) {
+            if (!times->is_array()) wrongType("output.profile_times", *times, "an array");
+            for (std::size_t i = 0; i < times->size(); ++i)
+                o.profileTimes.push_back(numberValue(
+                    (*times)[i], "output.profile_times." + std::to_string(i), "t", kTime));
+        }
+    }
+};
+
+} // namespace
+
+SceneDesc parseScene(const std::string& text, const std::string& origin,
+                     const std::vector<std::string>& overrides) {
+    const SceneReader reader(origin);
+    Json doc = reader.parseDocument(text);
+    for (const auto& assignment : overrides) reader.applyOverride(doc, assignment);
+    return reader.read(doc);
+}
+
+SceneDesc loadScene(const std::string& path, const std::vector<std::string>& overrides) {
+    return parseScene(readFile(path), path, overrides);
+}
+
+std::string sceneToJson(const SceneDesc& scene) {
+    Json j;
+    // Always the version this code writes, whatever the struct says: the text below is in it.
+    j["schema_version"] = kSchemaVersion;
+    j["type"] = toString(scene.type);
+    j["name"] = scene.name;
+    j["description"] = scene.description;
+
+    Json materials = Json::object();
+    for (const auto& [key, m] : scene.materials) {
+        Json mj;
+        if (!m.preset.empty()) mj["preset"] = m.preset;
+        if (!m.description.empty()) mj["description"] = m.description;
+        mj["density"] = m.density;
+        mj["c0"] = m.c0;
+        mj["b"] = m.b;
+        mj["shear_modulus"] = m.shearModulus;
+        mj["yield_stress"] = m.yieldStress;
+        materials[key] = std::move(mj);
+    }
+    j["materials"] = std::move(materials);
+
+    const ChainDesc& c = scene.chain;
+    j["chain"] = {{"automata", c.automata},
+                  {"material", c.material},
+                  {"driven_velocity", c.drivenVelocity},
+                  {"cross_section", c.crossSection},
+                  {"right_end", c.rightEnd == ChainDesc::RightEnd::Free ? "free" : "fixed"}};
+
+    const SolverDesc& d = scene.solver;
+    j["solver"] = {
+        {"automaton_size", d.automatonSize},
+        {"time_step_factor", d.timeStepFactor},
+        {"end_time", d.endTime},
+        {"response", toString(d.response)},
+        {"viscosity", {{"quadratic", d.viscosity.quadratic}, {"linear", d.viscosity.linear}}},
+        {"time_step_update_interval", d.timeStepUpdateInterval},
+        {"capped_tangent_ratio", d.cappedTangentRatio},
+        {"max_steps", d.maxStepsGuard}};
+
+    j["output"] = {{"history_interval", scene.output.historyInterval},
+                   {"profile_times", scene.output.profileTimes}};
+    return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+} // namespace mca

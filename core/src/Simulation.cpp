@@ -1,0 +1,273 @@
+// Simulation: the stages of one velocity-Verlet step (PHYSICS.md 5) and the time-step control.
+#include "mca/Simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace mca {
+
+std::string Instability::message() const {
+    const char* what = "numerical trouble";
+    switch (kind) {
+    case Kind::NonFinite: what = "non-finite value"; break;
+    case Kind::VolumeCollapse: what = "automaton volume at or below zero"; break;
+    case Kind::EnergyBlowUp: what = "energy blow-up"; break;
+    }
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "unstable: %s at automaton %lld, t = %.6g s (step %lld): %s = %.6g",
+                  what, static_cast<long long>(automaton), time, static_cast<long long>(step),
+                  quantity.c_str(), value);
+    return buf;
+}
+
+double EnergyBalance::relativeError() const {
+    const double scale = std::max({std::abs(initial), std::abs(boundaryWork), 1e-300});
+    return (mechanical() + viscous - initial - boundaryWork) / scale;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stages. Each is one pass over contiguous arrays; none allocates.
+
+// PHYSICS.md 5 steps 1-2: V += a dt/2, R += V dt. Prescribed automata have invMass = 0, so their
+// velocity (the piston's u, or 0 when fixed) is kept and they move with it.
+void Simulation::stageHalfKickDrift() {
+    auto& a = automata;
+    const double h = 0.5 * dt_;
+    const std::size_t n = a.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        a.vx[k] += h * a.fx[k] * a.invMass[k];
+        a.vy[k] += h * a.fy[k] * a.invMass[k];
+        a.x[k] += dt_ * a.vx[k];
+        a.y[k] += dt_ * a.vy[k];
+    }
+}
+
+// PHYSICS.md 5 step 4, 1D mode: the cell between i and j has strain eps = (r - r0)/r0 (total form,
+// from positions: no drift), split equally between the two automata; r is signed along x so that an
+// inverted cell (volume <= 0) is seen.
+void Simulation::stagePairKinematics1D() {
+    auto& p = pairs;
+    const auto& a = automata;
+    const double invDt = 1.0 / dt_;
+    const std::size_t n = p.size();
+    std::size_t collapsed = n;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = a.x[p.j[k]] - a.x[p.i[k]];
+        const double invR0 = 1.0 / p.r0[k];
+        p.epsRate[k] = (r - p.r[k]) * invR0 * invDt;
+        p.r[k] = r;
+        p.eps[k] = (r - p.r0[k]) * invR0;
+        if (p.eps[k] <= -1.0 && collapsed == n) collapsed = k;
+    }
+    if (collapsed != n)
+        stop(Instability::Kind::VolumeCollapse, p.i[collapsed], "volumetric strain",
+             p.eps[collapsed], time_ + dt_);
+}
+
+// PHYSICS.md 2.3 and 4.1, 1D mode: sigma = f(eps) + q(eps_rate) on each side, averaged (2.4).
+void Simulation::stagePairResponse1D() {
+    auto& p = pairs;
+    auto& a = automata;
+    const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic *
+                         config.referenceSize * config.referenceSize;
+    const double cld = config.viscosity.linear * config.referenceSize;
+    const std::size_t n = p.size();
+    double maxRate = 0.0, viscPower = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double e = p.eps[k];
+        const double rate = p.epsRate[k];
+        const MaterialModel& mi = materials[a.material[p.i[k]]];
+        const MaterialModel& mj = materials[a.material[p.j[k]]];
+        double qi = 0.0, qj = 0.0;
+        if (rate < 0.0) {
+            // q = -rho0 (C_Q^2 d^2 rate^2 + C_L c_B d |rate|): adds compression, dissipates.
+            qi = -mi.density * rate * (cq2d2 * rate - cld * mi.c0);
+            qj = -mj.density * rate * (cq2d2 * rate - cld * mj.c0);
+            maxRate = std::max(maxRate, -rate);
+        }
+        p.sigmaVisc[k] = 0.5 * (qi + qj);
+        viscPower += p.sigmaVisc[k] * rate * p.area[k] * p.r0[k]; // >= 0: absorbed by the cell
+        p.sigma[k] = 0.5 * (mi.response.stress(e) + mj.response.stress(e)) + p.sigmaVisc[k];
+        if (mi.response.capped(e) || mj.response.capped(e)) {
+            for (const std::int32_t id : {p.i[k], p.j[k]}) {
+                if (a.cappedOnce[id]) continue;
+                a.cappedOnce[id] = 1;
+                ++cappedCount_;
+                if (cappedWarning_.empty()) {
+                    char buf[256];
+                    std::snprintf(buf, sizeof buf,
+                                  "warning: automaton %d entered the capped branch of the shock "
+                                  "adiabat at t = %.6g s (volumetric strain %.4g, K' capped at "
+                                  "%.3g Pa)",
+                                  id, time_ + dt_, e, mi.response.kMax);
+                    cappedWarning_ = buf;
+                }
+            }
+        }
+    }
+    maxCompressionRate_ = maxRate;
+    viscousPower_ = viscPower;
+}
+
+// PHYSICS.md 2.1 and 2.4, 1D mode: F_ij = S sigma n_ij with n_ij = +x; exact action-reaction.
+void Simulation::stagePairForces1D() {
+    auto& p = pairs;
+    auto& a = automata;
+    std::fill(a.fx.begin(), a.fx.end(), 0.0);
+    const std::size_t n = p.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        const double f = p.area[k] * p.sigma[k];
+        a.fx[p.i[k]] += f;
+        a.fx[p.j[k]] -= f;
+    }
+}
+
+// PHYSICS.md 5 step 10: V += a dt/2 (prescribed automata keep theirs), then the bookkeeping of the
+// step: boundary work, time, the non-finite check, dt and energy checks.
+void Simulation::stageHalfKickBoundaries() {
+    auto& a = automata;
+    const double h = 0.5 * dt_;
+    const std::size_t n = a.size();
+    bool finite = true;
+    for (std::size_t k = 0; k < n; ++k) {
+        a.vx[k] += h * a.fx[k] * a.invMass[k];
+        a.vy[k] += h * a.fy[k] * a.invMass[k];
+        finite &= std::isfinite(a.vx[k]) && std::isfinite(a.vy[k]);
+    }
+    viscousWork_ += viscousPower_ * dt_;
+    const double power = drivenPower();
+    boundaryWork_ += 0.5 * (power + lastDrivenPower_) * dt_;
+    lastDrivenPower_ = power;
+    if (!finite) {
+        for (std::size_t k = 0; k < n; ++k) {
+            if (!std::isfinite(a.vx[k]) || !std::isfinite(a.vy[k])) {
+                stop(Instability::Kind::NonFinite, static_cast<std::int64_t>(k), "velocity",
+                     std::isfinite(a.vx[k]) ? a.vy[k] : a.vx[k], time_ + dt_);
+                break;
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+double Simulation::drivenPower() const {
+    double power = 0.0;
+    for (const std::int32_t k : driven_)
+        power -= automata.fx[k] * automata.vx[k] + automata.fy[k] * automata.vy[k];
+    return power;
+}
+
+void Simulation::initialise() {
+    driven_.clear();
+    for (std::size_t k = 0; k < automata.size(); ++k)
+        if (automata.boundary[k] == Boundary::Driven) driven_.push_back(static_cast<std::int32_t>(k));
+    // Forces at t = 0 from the initial positions; the rates are zero.
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        pairs.r[k] = automata.x[pairs.j[k]] - automata.x[pairs.i[k]];
+        pairs.eps[k] = (pairs.r[k] - pairs.r0[k]) / pairs.r0[k];
+        pairs.epsRate[k] = 0.0;
+        pairs.sigmaVisc[k] = 0.0;
+        const auto& mi = materials[automata.material[pairs.i[k]]];
+        const auto& mj = materials[automata.material[pairs.j[k]]];
+        pairs.sigma[k] = 0.5 * (mi.response.stress(pairs.eps[k]) + mj.response.stress(pairs.eps[k]));
+    }
+    stagePairForces1D();
+    lastDrivenPower_ = drivenPower();
+    dt_ = 0.0;
+    updateTimeStep();
+    initialEnergy_ = 0.0;
+    initialEnergy_ = energy().mechanical();
+}
+
+void Simulation::step() {
+    if (stopped()) return;
+    using Clock = std::chrono::steady_clock;
+    for (Stage& s : stages) {
+        const auto t0 = Clock::now();
+        (this->*s.run)();
+        s.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        if (stopped()) return;
+    }
+    time_ += dt_;
+    ++steps_;
+    if (steps_ % config.dtUpdateInterval == 0) {
+        updateTimeStep();
+        checkEnergy();
+    }
+}
+
+// PHYSICS.md 5, 1D chain: dt_stable = d0/c' (Courant 1) with c' = sqrt(K'_max/rho0) from the
+// current strains, lowered by the viscosity factor sqrt(1+z^2) - z. dt = C dt_stable; it shrinks
+// at once and grows by at most 5 % per update.
+void Simulation::updateTimeStep() {
+    double maxC2 = 0.0, maxC0 = 0.0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        for (const std::int32_t id : {pairs.i[k], pairs.j[k]}) {
+            const MaterialModel& m = materials[automata.material[id]];
+            maxC2 = std::max(maxC2, m.response.tangent(pairs.eps[k]) / m.density);
+        }
+    }
+    for (const auto& m : materials) maxC0 = std::max(maxC0, m.c0);
+    const double c = std::sqrt(maxC2);
+    const double d0 = config.referenceSize;
+    const double zeta = (config.viscosity.linear * maxC0 +
+                         config.viscosity.quadratic * config.viscosity.quadratic * d0 *
+                             maxCompressionRate_) / c;
+    dtStable_ = d0 / c * (std::sqrt(1.0 + zeta * zeta) - zeta);
+    const double target = config.timeStepFactor * dtStable_;
+    dt_ = (dt_ > 0.0) ? std::min(target, 1.05 * dt_) : target;
+}
+
+EnergyBalance Simulation::energy() const {
+    EnergyBalance e;
+    const auto& a = automata;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        e.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const auto& mi = materials[a.material[pairs.i[k]]];
+        const auto& mj = materials[a.material[pairs.j[k]]];
+        const double w = 0.5 * (mi.response.energy(pairs.eps[k]) + mj.response.energy(pairs.eps[k]));
+        e.elastic += w * pairs.area[k] * pairs.r0[k];
+    }
+    e.viscous = viscousWork_;
+    e.boundaryWork = boundaryWork_;
+    e.initial = initialEnergy_;
+    return e;
+}
+
+void Simulation::checkEnergy() {
+    const EnergyBalance e = energy();
+    const double input = e.initial + std::max(e.boundaryWork, 0.0);
+    double scale = 0.0;
+    for (std::size_t k = 0; k < automata.size(); ++k) {
+        const double c = materials[automata.material[k]].c0;
+        scale += automata.mass[k] * c * c;
+    }
+    const double slack = 1e-9 * scale;
+    if (!(e.mechanical() <= config.energyBlowUpFactor * input + slack)) {
+        std::int64_t worst = 0;
+        double worstKe = -1.0;
+        for (std::size_t k = 0; k < automata.size(); ++k) {
+            const double ke = automata.mass[k] * (automata.vx[k] * automata.vx[k] +
+                                                  automata.vy[k] * automata.vy[k]);
+            if (!(ke <= worstKe)) {
+                worstKe = ke;
+                worst = static_cast<std::int64_t>(k);
+            }
+        }
+        stop(Instability::Kind::EnergyBlowUp, worst, "total mechanical energy (J)", e.mechanical(),
+             time_);
+    }
+}
+
+void Simulation::stop(Instability::Kind kind, std::int64_t automaton, std::string quantity,
+                      double value, double at) {
+    if (instability_) return;
+    instability_ = Instability{kind, automaton, steps_, at, std::move(quantity), value};
+}
+
+} // namespace mca

@@ -1,0 +1,25 @@
+# QtTest executables, one per tst_*.cpp, registered with CTest. Core tests link QtCore/QtTest; the
+# core library itself never links Qt. Labels: core, ui, bench.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+set(CMAKE_AUTOMOC ON)
+
+# mca_add_test(NAME LABEL label [TIMEOUT s] [SOURCES extra.cpp...])
+function(mca_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+  add_executable(${name} ${name}.cpp ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE mca_core Qt6::Core Qt6::Test)
+  target_compile_definitions(${name} PRIVATE
+    MCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MCA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    MCA_CLI_PATH="$<TARGET_FILE:mca>")
+  mca_set_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+mca_add_test(tst_SceneIO LABEL core)
+mca_add_test(tst_ChainPhysics LABEL core)

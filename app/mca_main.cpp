@@ -40,7 +40,22 @@ class ProgressPrinter {
 public:
     ProgressPrinter() : tty_(isatty(fileno(stderr)) != 0) {}
     void operator()(const mca::RunProgress& p) {
-        const double frac = p.endTime > 0 ? std::min(1.0, p.time / p.endTime) : 1.0;
+        last_ = p;
+        haveLast_ = true;
+        show(p, p.endTime > 0 ? std::min(1.0, p.time / p.endTime) : 1.0);
+    }
+    // The run completed: the solver stops within half a time step of the end time, so the last
+    // report may fall just short of it; say 100 % all the same.
+    void completed() {
+        if (haveLast_) show(last_, 1.0);
+    }
+    void finish() {
+        if (dirty_) std::fputc('\n', stderr);
+        dirty_ = false;
+    }
+
+private:
+    void show(const mca::RunProgress& p, double frac) {
         const double eta = frac > 0 ? p.wallSeconds * (1 - frac) / frac : NAN;
         if (tty_) {
             constexpr int width = 30;
@@ -60,15 +75,12 @@ public:
                          p.automatonStepsPerSecond / 1e6, formatDuration(eta).c_str());
         }
     }
-    void finish() {
-        if (dirty_) std::fputc('\n', stderr);
-        dirty_ = false;
-    }
 
-private:
     bool tty_;
     bool dirty_ = false;
     int lastDecile_ = -1;
+    mca::RunProgress last_;
+    bool haveLast_ = false;
 };
 
 std::string joinTimes(const std::vector<double>& t) {
@@ -95,6 +107,7 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
         std::fprintf(stderr, "%s\n", w.c_str());
     };
     const mca::RunReport report = mca::runScene(scene, options);
+    if (report.status == mca::RunReport::Status::Completed) printer.completed();
     printer.finish();
     const auto& s = report.summary;
     if (report.status == mca::RunReport::Status::Unstable) {

@@ -23,3 +23,5 @@ endfunction()
 
 mca_add_test(tst_SceneIO LABEL core)
 mca_add_test(tst_ChainPhysics LABEL core)
+mca_add_test(tst_Cli LABEL core)
+add_dependencies(tst_Cli mca)

@@ -72,6 +72,8 @@ std::unique_ptr<Simulation> buildSimulation(const SceneDesc& scene) {
     sim->config.viscosity = scene.solver.viscosity;
     switch (scene.type) {
     case SceneType::Chain: buildChain(scene, *sim); break;
+    case SceneType::Compression:
+    case SceneType::Penetration: throw std::invalid_argument("2D scenes are not built yet");
     }
     sim->initialise();
     return sim;

@@ -44,6 +44,10 @@ const char* toString(SceneType type) {
     switch (type) {
     case SceneType::Chain:
         return "chain";
+    case SceneType::Compression:
+        return "compression";
+    case SceneType::Penetration:
+        return "penetration";
     }
     return "unknown";
 }

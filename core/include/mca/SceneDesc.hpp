@@ -31,6 +31,16 @@ struct MaterialDesc {
     double b = 1.49;            // slope of the D-U shock adiabat, dimensionless
     double shearModulus = 81e9; // G, Pa
     double yieldStress = 1e9;   // sigma_Y0, Pa (used from the 2D plasticity stage on)
+    double hardeningModulus = 0.0; // H of linear hardening sigma_Y = xi sigma_Y0 + H eps_p, Pa
+    // Fracture thresholds of PHYSICS.md 3.2 (a linked pair switches to unlinked when any is
+    // reached, each scaled by the weaker automaton's scatter multiplier); 0 switches one off.
+    double tensileStrength = 0.0;     // sigma_t: pair central stress (tension), Pa
+    double failureStrain = 0.0;       // eps_f: mean equivalent plastic strain of the pair
+    double compressiveStrength = 0.0; // sigma_c of the Drucker-Prager pair criterion, Pa
+    // Strength scatter (PHYSICS.md 4.3): one multiplier xi per automaton of this material.
+    enum class Scatter { None, Uniform, Normal, Weibull } scatter = Scatter::None;
+    double scatterWidth = 0.1; // uniform: half-width delta; normal: coefficient of variation;
+                               // Weibull: modulus m (xi normalised to mean 1)
 
     double bulkModulus() const { return density * c0 * c0; } // K = rho0 c0^2, Pa
 };
@@ -48,6 +58,61 @@ struct ChainDesc {
 struct ViscosityDesc {
     double quadratic = 1.5; // C_Q of PHYSICS.md 4.1 (entered squared), dimensionless
     double linear = 0.06;   // C_L of PHYSICS.md 4.1, dimensionless
+    double shear = 0.05;    // zeta_t of the pair slip dashpot (2D), dimensionless
+};
+
+// 2D bodies are rectangles filled with the hexagonal lattice of discs of diameter
+// solver.automaton_size, in plane strain with unit thickness (forces are per metre). A body's
+// `orientation` rotates its lattice: 0 puts close-packed rows along x, 30 along y (PHYSICS.md 4.2).
+
+// 2D uniaxial-strain specimen (PHYSICS.md 6.3-6.4; the seed's 2D compression): the bottom layer is
+// fixed, the top layer is driven at constant velocity (downwards for "normal", along x for
+// "shear"), the sides periodic or constrained (V_x = 0 on the side columns).
+struct CompressionDesc {
+    double width = 5e-3;    // m
+    double height = 50e-3;  // m
+    std::string material = "steel-4340";
+    double velocity = 100.0; // m/s, into the specimen (normal) or along +x (shear)
+    enum class Loading { Normal, Shear } loading = Loading::Normal;
+    enum class Sides { Periodic, Constrained } sides = Sides::Periodic;
+    double orientation = 0.0; // degrees: 0 or 30 with periodic sides
+};
+
+// One plate of the target (PHYSICS.md 4.2). Plates are stacked downwards from y = 0 (the first
+// plate's top face), each `gap` below the previous one.
+struct PlateDesc {
+    double width = 0.15;      // m
+    double thickness = 0.025; // m
+    double gap = 0.0;         // m, free space above this plate (ignored for the first)
+    std::string material = "steel-4340";
+    double orientation = 0.0; // degrees
+};
+
+// The long rod: axis at `obliquity` degrees from the plate normal, nose `standoff` above the first
+// plate, moving along its axis at `velocity` towards the plate.
+struct RodDesc {
+    double width = 0.01;     // m
+    double length = 0.1;     // m
+    double velocity = 1520;  // m/s
+    double obliquity = 0.0;  // degrees
+    double standoff = 0.0;   // m, gap between nose and plate; the builder adds 0.1 d at least
+    std::string material = "tungsten-heavy-alloy";
+    double orientation = 0.0; // degrees, relative to the rod axis
+};
+
+// Lateral plate edges (PHYSICS.md 4.2): "damped" multiplies V_x by (1 - coefficient) every step on
+// the outermost `layers` columns (the seed's 0.1); "absorbing" applies the Lysmer-Kuhlemeyer
+// viscous force; "free" does nothing.
+struct EdgeDesc {
+    enum class Kind { Free, Damped, Absorbing } kind = Kind::Damped;
+    double coefficient = 0.1;
+    int layers = 2;
+};
+
+struct PenetrationDesc {
+    std::vector<PlateDesc> plates{PlateDesc{}};
+    RodDesc rod;
+    EdgeDesc edges;
 };
 
 struct SolverDesc {
@@ -57,6 +122,12 @@ struct SolverDesc {
     ResponseLaw response = ResponseLaw::ShockAdiabat;
     ViscosityDesc viscosity;
     int timeStepUpdateInterval = 10; // steps between recomputations of the stable dt
+    bool manyBody = true;             // the volumetric (many-body) term of PHYSICS.md 2.3 (2D)
+    bool plasticity = true;           // radial return of PHYSICS.md 3.1 (2D)
+    bool fracture = true;             // linked -> unlinked switching of PHYSICS.md 3.2 (2D)
+    double friction = 0.1;            // Coulomb mu between unlinked automata (PHYSICS.md 3.3)
+    double contactSkin = 0.2;         // cell-list skin, in automaton diameters
+    std::uint64_t seed = 1;           // seed of the strength-scatter generator (stored with the run)
     double cappedTangentRatio = 30.0; // K'_max / K where the shock-adiabat branch is capped (2.3)
     double maxStepsGuard = 5e8;      // refuse scenes that would take more steps than this
 };
@@ -66,7 +137,7 @@ struct OutputDesc {
     std::vector<double> profileTimes; // s; the chain's velocity profile is written at these times
 };
 
-enum class SceneType { Chain };
+enum class SceneType { Chain, Compression, Penetration };
 
 struct SceneDesc {
     int schemaVersion = kSchemaVersion;
@@ -74,7 +145,9 @@ struct SceneDesc {
     std::string description;
     SceneType type = SceneType::Chain;
     std::map<std::string, MaterialDesc> materials; // resolved, keyed by scene name
-    ChainDesc chain;
+    ChainDesc chain;               // type == Chain
+    CompressionDesc compression;   // type == Compression
+    PenetrationDesc penetration;   // type == Penetration
     SolverDesc solver;
     OutputDesc output;
 

@@ -1,0 +1,415 @@
+// tst_Cli: the command-line solver `mca` (app/mca_main.cpp) against its contract (DESIGN.md
+// "Command-line contract"), run as a separate process the way a user or a script runs it.
+//
+// Covers: exit code 2 with the field named for every malformed scene of tests/data/bad-scenes/
+// (validate and run, no crash, no summary left behind); the files of a run and what they hold
+// (summary measures and cost, history.csv and profiles.csv shapes, no *.partial left); --set;
+// refusing to overwrite earlier results without --overwrite; exit code 3 and valid files after an
+// instability; plain progress lines when stderr is not a terminal; --profile-times and --threads;
+// and `mca bench`. Outputs go to QTemporaryDir; the files are read with Qt, not with the code
+// under test.
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QJsonValue>
+#include <QProcess>
+#include <QRegularExpression>
+#include <QSet>
+#include <QStringList>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+
+namespace {
+
+const QString kCli = QStringLiteral(MCA_CLI_PATH);
+const QString kSourceDir = QStringLiteral(MCA_SOURCE_DIR);
+const QString kBadScenes = QStringLiteral(MCA_TEST_DATA_DIR) + QStringLiteral("/bad-scenes");
+const QString kHugoniot = kSourceDir + QStringLiteral("/resources/scenes/chain-hugoniot.json");
+const QString kLinear = kSourceDir + QStringLiteral("/resources/scenes/chain-linear.json");
+
+struct Result {
+    bool finished = false; // false: did not start or ran past the time limit
+    QProcess::ExitStatus exitStatus = QProcess::CrashExit;
+    int exitCode = -1;
+    QString out, err;
+    // For failure messages: how it ended and what it said on stderr.
+    QString describe() const {
+        return QStringLiteral("finished %1, %2, exit code %3; stderr:\n%4")
+            .arg(finished ? "yes" : "no",
+                 exitStatus == QProcess::NormalExit ? "normal exit" : "crashed")
+            .arg(exitCode)
+            .arg(err);
+    }
+    // Ended by itself (not by a signal) with this exit code.
+    bool exited(int code) const {
+        return finished && exitStatus == QProcess::NormalExit && exitCode == code;
+    }
+};
+
+Result runMca(const QStringList& args, int timeoutMs = 180000) {
+    QProcess p;
+    p.setProgram(kCli);
+    p.setArguments(args);
+    p.setWorkingDirectory(kSourceDir);
+    p.start();
+    Result r;
+    if (!p.waitForStarted(30000)) {
+        r.err = QStringLiteral("cannot start ") + kCli + QStringLiteral(": ") + p.errorString();
+        return r;
+    }
+    r.finished = p.waitForFinished(timeoutMs);
+    if (!r.finished) {
+        p.kill();
+        p.waitForFinished(5000);
+    }
+    r.exitStatus = p.exitStatus();
+    r.exitCode = p.exitCode();
+    r.out = QString::fromUtf8(p.readAllStandardOutput());
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+
+QByteArray readBytes(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    return f.readAll();
+}
+
+QJsonObject readJsonObject(const QString& path, QString* error) {
+    QJsonParseError pe{};
+    const QJsonDocument doc = QJsonDocument::fromJson(readBytes(path), &pe);
+    if (pe.error != QJsonParseError::NoError || !doc.isObject()) {
+        *error = path + QStringLiteral(": not a JSON object: ") + pe.errorString();
+        return {};
+    }
+    error->clear();
+    return doc.object();
+}
+
+// A CSV file of a header row and numeric data rows.
+struct Csv {
+    QStringList header;
+    QList<QList<double>> rows;
+    QString error; // empty when every row has the header's column count and only finite numbers
+};
+
+// Reads a CSV file; `numericFrom` is the first column that must hold numbers (the columns before
+// it may hold text).
+Csv readCsv(const QString& path, int numericFrom = 0) {
+    Csv csv;
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) {
+        csv.error = path + QStringLiteral(": cannot read");
+        return csv;
+    }
+    const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+    if (lines.isEmpty()) {
+        csv.error = path + QStringLiteral(": empty, no header row");
+        return csv;
+    }
+    csv.header = lines.first().split(',');
+    for (qsizetype i = 1; i < lines.size(); ++i) {
+        const QStringList cells = lines[i].split(',');
+        if (cells.size() != csv.header.size()) {
+            csv.error = QStringLiteral("%1 line %2: %3 columns, the header has %4: %5")
+                            .arg(path)
+                            .arg(i + 1)
+                            .arg(cells.size())
+                            .arg(csv.header.size())
+                            .arg(lines[i]);
+            return csv;
+        }
+        QList<double> row;
+        for (qsizetype c = 0; c < cells.size(); ++c) {
+            if (c < numericFrom) {
+                row.append(NAN);
+                continue;
+            }
+            bool ok = false;
+            const double v = cells[c].trimmed().toDouble(&ok);
+            if (!ok || !std::isfinite(v)) {
+                csv.error = QStringLiteral("%1 line %2, column %3 (%4): not a finite number: %5")
+                                .arg(path)
+                                .arg(i + 1)
+                                .arg(c + 1)
+                                .arg(csv.header[c], cells[c]);
+                return csv;
+            }
+            row.append(v);
+        }
+        csv.rows.append(row);
+    }
+    return csv;
+}
+
+QStringList partialFiles(const QString& dir) {
+    return QDir(dir).entryList({QStringLiteral("*.partial")}, QDir::Files | QDir::Hidden);
+}
+
+bool within(double value, double expected, double relTol) {
+    return std::isfinite(value) && std::abs(value - expected) <= relTol * std::abs(expected);
+}
+
+} // namespace
+
+class tst_Cli : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void badScenes_data();
+    void badScenes();
+    void runHugoniot();
+    void setOverrides();
+    void refusesToOverwrite();
+    void instability();
+    void plainProgress();
+    void profileTimesAndThreads();
+    void bench();
+};
+
+void tst_Cli::initTestCase() {
+    QVERIFY2(QFileInfo(kCli).isExecutable(), qPrintable("no executable at " + kCli));
+    QVERIFY2(QFileInfo::exists(kHugoniot), qPrintable(kHugoniot));
+    QVERIFY2(QFileInfo::exists(kLinear), qPrintable(kLinear));
+}
+
+void tst_Cli::badScenes_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QString>("expected");
+    QFile f(kBadScenes + "/expected.txt");
+    QVERIFY2(f.open(QIODevice::ReadOnly | QIODevice::Text), "cannot read bad-scenes/expected.txt");
+    const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+    QVERIFY2(!lines.isEmpty(), "bad-scenes/expected.txt lists nothing");
+    for (const QString& line : lines) {
+        const QStringList parts = line.split('\t');
+        QVERIFY2(parts.size() == 2, qPrintable("expected.txt: not FILE<TAB>substring: " + line));
+        QTest::newRow(qPrintable(parts[0])) << parts[0] << parts[1];
+    }
+}
+
+void tst_Cli::badScenes() {
+    QFETCH(QString, file);
+    QFETCH(QString, expected);
+    const QString path = kBadScenes + "/" + file;
+    QVERIFY2(QFileInfo::exists(path), qPrintable("listed but missing: " + path));
+
+    const Result v = runMca({"validate", path});
+    QVERIFY2(v.exited(2), qPrintable("mca validate: " + v.describe()));
+    QVERIFY2(v.err.contains(expected),
+             qPrintable("mca validate: stderr lacks \"" + expected + "\": " + v.err));
+
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString out = tmp.filePath("out");
+    const Result r = runMca({"run", path, "--out", out});
+    QVERIFY2(r.exited(2), qPrintable("mca run: " + r.describe()));
+    QVERIFY2(r.err.contains(expected),
+             qPrintable("mca run: stderr lacks \"" + expected + "\": " + r.err));
+    QVERIFY2(!QFileInfo::exists(out + "/summary.json"), "mca run left a summary.json behind");
+    QVERIFY2(partialFiles(out).isEmpty(), qPrintable(partialFiles(out).join(", ")));
+}
+
+void tst_Cli::runHugoniot() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString dir = tmp.filePath("run");
+    const Result r = runMca({"run", kHugoniot, "--out", dir});
+    QVERIFY2(r.exited(0), qPrintable(r.describe()));
+
+    for (const char* name : {"scene.json", "summary.json", "history.csv", "profiles.csv"})
+        QVERIFY2(QFileInfo(dir + "/" + name).isFile(), qPrintable(QString("missing ") + name));
+    QVERIFY2(partialFiles(dir).isEmpty(), qPrintable("left over: " + partialFiles(dir).join(", ")));
+
+    // summary.json: the measures and the cost of the run.
+    QString error;
+    const QJsonObject s = readJsonObject(dir + "/summary.json", &error);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(s.value("status").toString(), QString("completed"));
+    for (const char* key : {"first_plateau_stress", "wave_speed", "stair_period", "steps",
+                            "automata", "wall_seconds", "automaton_steps_per_second"})
+        QVERIFY2(s.value(key).isDouble(), qPrintable(QString("summary.json: ") + key +
+                                                     " is missing or not a number"));
+    const double plateau = s.value("first_plateau_stress").toDouble();
+    const double speed = s.value("wave_speed").toDouble();
+    QVERIFY2(within(plateau, 20.86e9, 0.01), qPrintable(QString::number(plateau)));
+    QVERIFY2(within(speed, 5315.0, 0.01), qPrintable(QString::number(speed)));
+    QVERIFY2(s.value("stair_period").toDouble() > 0, "stair_period <= 0");
+    QVERIFY(s.value("steps").toDouble() > 0);
+    QCOMPARE(s.value("automata").toDouble(), 200.0);
+    QVERIFY(s.value("wall_seconds").toDouble() >= 0);
+    QVERIFY(s.value("automaton_steps_per_second").toDouble() > 0);
+
+    // history.csv: a header with SI units in the names, rows of finite numbers.
+    const Csv h = readCsv(dir + "/history.csv");
+    QVERIFY2(h.error.isEmpty(), qPrintable(h.error));
+    QVERIFY2(h.header.contains("time_s"), qPrintable(h.header.join(',')));
+    QVERIFY2(h.header.contains("driven_end_compressive_stress_Pa"), qPrintable(h.header.join(',')));
+    QVERIFY2(h.rows.size() >= 2, qPrintable(QString::number(h.rows.size())));
+
+    // profiles.csv: the 200 automata at each of the scene's 3 profile times.
+    const Csv p = readCsv(dir + "/profiles.csv");
+    QVERIFY2(p.error.isEmpty(), qPrintable(p.error));
+    const qsizetype timeCol = p.header.indexOf("time_s");
+    QVERIFY2(timeCol >= 0, qPrintable(p.header.join(',')));
+    QCOMPARE(p.rows.size(), qsizetype(3 * 200));
+    QList<double> times;
+    QMap<double, int> perTime;
+    for (const auto& row : p.rows) {
+        if (!times.contains(row[timeCol])) times.append(row[timeCol]);
+        ++perTime[row[timeCol]];
+    }
+    QCOMPARE(times.size(), qsizetype(3));
+    const double sceneTimes[] = {5.0e-6, 1.0e-5, 1.5e-5};
+    for (int k = 0; k < 3; ++k) {
+        // Written at the first step at or after the requested time (a step is about 31 ns).
+        QVERIFY2(times[k] >= sceneTimes[k] && times[k] <= 1.02 * sceneTimes[k],
+                 qPrintable(QString("profile %1 at t = %2 s").arg(k).arg(times[k])));
+        QCOMPARE(perTime.value(times[k]), 200);
+    }
+}
+
+void tst_Cli::setOverrides() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString dir = tmp.filePath("set");
+    const Result r = runMca({"run", kHugoniot, "--out", dir, "--set", "chain.automata=50", "--set",
+                             "solver.end_time=2e-5"});
+    QVERIFY2(r.exited(0), qPrintable(r.describe()));
+
+    QString error;
+    const QJsonObject scene = readJsonObject(dir + "/scene.json", &error);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(scene.value("chain").toObject().value("automata").toDouble(), 50.0);
+    QCOMPARE(scene.value("solver").toObject().value("end_time").toDouble(), 2e-5);
+    const QJsonObject s = readJsonObject(dir + "/summary.json", &error);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(s.value("automata").toDouble(), 50.0);
+    QCOMPARE(s.value("end_time").toDouble(), 2e-5);
+
+    const QString badDir = tmp.filePath("bad");
+    const Result bad = runMca({"run", kHugoniot, "--out", badDir, "--set", "chain.automata=abc"});
+    QVERIFY2(bad.exited(2), qPrintable(bad.describe()));
+    QVERIFY2(bad.err.contains("chain.automata"), qPrintable(bad.err));
+    QVERIFY(!QFileInfo::exists(badDir + "/summary.json"));
+    const Result badValidate = runMca({"validate", kHugoniot, "--set", "chain.automata=abc"});
+    QVERIFY2(badValidate.exited(2), qPrintable(badValidate.describe()));
+    QVERIFY2(badValidate.err.contains("chain.automata"), qPrintable(badValidate.err));
+}
+
+void tst_Cli::refusesToOverwrite() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString dir = tmp.filePath("again");
+    const QStringList first = {"run", kLinear, "--out", dir, "--set", "solver.end_time=2e-5"};
+    const Result r1 = runMca(first);
+    QVERIFY2(r1.exited(0), qPrintable(r1.describe()));
+    const QByteArray summary = readBytes(dir + "/summary.json");
+    const QByteArray history = readBytes(dir + "/history.csv");
+    QVERIFY(!summary.isEmpty());
+    QVERIFY(!history.isEmpty());
+
+    // Another scene, so that a run that did go ahead would leave other bytes.
+    const QStringList second = {"run",   kLinear, "--out", dir, "--set", "solver.end_time=2e-5",
+                                "--set", "chain.automata=60"};
+    const Result r2 = runMca(second);
+    QVERIFY2(r2.exited(2), qPrintable(r2.describe()));
+    QVERIFY2(r2.err.contains("--overwrite"), qPrintable(r2.err));
+    QVERIFY2(readBytes(dir + "/summary.json") == summary, "summary.json was touched");
+    QVERIFY2(readBytes(dir + "/history.csv") == history, "history.csv was touched");
+    QVERIFY(partialFiles(dir).isEmpty());
+
+    const Result r3 = runMca(second + QStringList{"--overwrite"});
+    QVERIFY2(r3.exited(0), qPrintable(r3.describe()));
+    QString error;
+    const QJsonObject s = readJsonObject(dir + "/summary.json", &error);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(s.value("automata").toDouble(), 60.0);
+    QVERIFY(partialFiles(dir).isEmpty());
+}
+
+void tst_Cli::instability() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString dir = tmp.filePath("unstable");
+    const Result r = runMca({"run", kLinear, "--out", dir, "--set", "chain.driven_velocity=10000"});
+    QVERIFY2(r.exited(3), qPrintable(r.describe()));
+    QVERIFY2(r.err.contains("automaton"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("t ="), qPrintable(r.err));
+
+    QString error;
+    const QJsonObject s = readJsonObject(dir + "/summary.json", &error);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(s.value("status").toString(), QString("unstable"));
+
+    const Csv h = readCsv(dir + "/history.csv");
+    QVERIFY2(h.error.isEmpty(), qPrintable(h.error));
+    QVERIFY2(h.header.contains("time_s"), qPrintable(h.header.join(',')));
+    QVERIFY2(h.rows.size() >= 2, qPrintable(QString("%1 data rows").arg(h.rows.size())));
+    QVERIFY2(partialFiles(dir).isEmpty(), qPrintable("left over: " + partialFiles(dir).join(", ")));
+}
+
+void tst_Cli::plainProgress() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const Result r = runMca({"run", kHugoniot, "--out", tmp.filePath("progress")});
+    QVERIFY2(r.exited(0), qPrintable(r.describe()));
+    QVERIFY2(!r.err.contains('\r'), "stderr holds a carriage return although it is not a terminal");
+    static const QRegularExpression progressLine(QStringLiteral("^progress\\s+(\\d+)%"));
+    QStringList progress;
+    for (const QString& line : r.err.split('\n'))
+        if (line.startsWith("progress")) progress.append(line);
+    QVERIFY2(!progress.isEmpty(), qPrintable("no progress lines in stderr:\n" + r.err));
+    for (const QString& line : progress)
+        QVERIFY2(progressLine.match(line).hasMatch(), qPrintable("not \"progress NN%\": " + line));
+    // A completed run ends its progress at 100 %.
+    QCOMPARE(progressLine.match(progress.last()).captured(1), QString("100"));
+}
+
+void tst_Cli::profileTimesAndThreads() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString dir = tmp.filePath("profiles");
+    const Result r = runMca({"run", kLinear, "--out", dir, "--profile-times", "1e-6,2e-6"});
+    QVERIFY2(r.exited(0), qPrintable(r.describe()));
+    const Csv p = readCsv(dir + "/profiles.csv");
+    QVERIFY2(p.error.isEmpty(), qPrintable(p.error));
+    const qsizetype timeCol = p.header.indexOf("time_s");
+    QVERIFY2(timeCol >= 0, qPrintable(p.header.join(',')));
+    QList<double> times;
+    for (const auto& row : p.rows)
+        if (!times.contains(row[timeCol])) times.append(row[timeCol]);
+    QCOMPARE(times.size(), qsizetype(2));
+    QVERIFY2(within(times[0], 1e-6, 0.05) && within(times[1], 2e-6, 0.05),
+             qPrintable(QString("profile times %1, %2").arg(times[0]).arg(times[1])));
+    QCOMPARE(p.rows.size(), qsizetype(2 * 100));
+
+    const QString threadsDir = tmp.filePath("threads");
+    const Result t = runMca({"run", kLinear, "--out", threadsDir, "--threads", "0"});
+    QVERIFY2(t.exited(2), qPrintable(t.describe()));
+    QVERIFY2(t.err.contains("--threads"), qPrintable(t.err));
+    QVERIFY(!QFileInfo::exists(threadsDir + "/summary.json"));
+}
+
+void tst_Cli::bench() {
+    const Result bad = runMca({"bench", "nosuchsuite"});
+    QVERIFY2(bad.exited(2), qPrintable(bad.describe()));
+    QVERIFY2(bad.err.contains("nosuchsuite"), qPrintable(bad.err));
+
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString csvPath = tmp.filePath("work-precision.csv");
+    const Result r = runMca({"bench", "work-precision", "--quick", "--csv", csvPath});
+    QVERIFY2(r.exited(0), qPrintable(r.describe()));
+    const Csv csv = readCsv(csvPath, 1); // column 1 is the case name
+    QVERIFY2(csv.error.isEmpty(), qPrintable(csv.error));
+    QVERIFY2(csv.header.size() >= 2, qPrintable(csv.header.join(',')));
+    QVERIFY2(csv.rows.size() >= 8, qPrintable(QString("%1 rows").arg(csv.rows.size())));
+}
+
+QTEST_APPLESS_MAIN(tst_Cli)
+#include "tst_Cli.moc"

@@ -13,6 +13,7 @@ endif()
 
 option(MCA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(MCA_BUILD_TESTS "Build the QtTest suites" ON)
+option(MCA_BUILD_GUI "Build mca_ui and mca-studio (Qt6 Widgets + VTK)" ON)
 option(MCA_EXPENSIVE_CHECKS "NaN scans and pair-symmetry checks inside the step" OFF)
 
 # Warnings are set per target, never globally, so third-party code is not affected.
@@ -33,7 +34,9 @@ find_package(Threads REQUIRED)
 set(MCA_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
 
 add_subdirectory(core)
-add_subdirectory(ui)
+if(MCA_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
 add_subdirectory(app)
 
 if(MCA_BUILD_TESTS)

@@ -10,6 +10,8 @@ add_library(mca_core
   src/SceneIO.cpp
   src/MaterialLibrary.cpp
   src/Simulation.cpp
+  src/Simulation2D.cpp
+  src/SceneBuilder2D.cpp
   src/SceneBuilder.cpp
   src/ChainProbe.cpp
   src/Run.cpp
@@ -23,3 +25,6 @@ if(MCA_EXPENSIVE_CHECKS)
   target_compile_definitions(mca_core PUBLIC MCA_EXPENSIVE_CHECKS=1)
 endif()
 mca_set_warnings(mca_core)
+
+# The runner and its snapshots (the GUI issue): kept in their own block, apart from the solver's list.
+target_sources(mca_core PRIVATE src/Snapshot.cpp src/SolverRunner.cpp)

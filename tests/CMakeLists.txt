@@ -23,5 +23,7 @@ endfunction()
 
 mca_add_test(tst_SceneIO LABEL core)
 mca_add_test(tst_ChainPhysics LABEL core)
+mca_add_test(tst_Lattice2D LABEL core)
 mca_add_test(tst_Cli LABEL core)
 add_dependencies(tst_Cli mca)
+mca_add_test(tst_SolverRunner LABEL core)

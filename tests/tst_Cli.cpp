@@ -232,8 +232,8 @@ void tst_Cli::runHugoniot() {
     QCOMPARE(s.value("status").toString(), QString("completed"));
     for (const char* key : {"first_plateau_stress", "wave_speed", "stair_period", "steps",
                             "automata", "wall_seconds", "automaton_steps_per_second"})
-        QVERIFY2(s.value(key).isDouble(), qPrintable(QString("summary.json: ") + key +
-                                                     " is missing or not a number"));
+        QVERIFY2(s.value(key).isDouble(),
+                 qPrintable(QString("summary.json: ") + key + " is missing or not a number"));
     const double plateau = s.value("first_plateau_stress").toDouble();
     const double speed = s.value("wave_speed").toDouble();
     QVERIFY2(within(plateau, 20.86e9, 0.01), qPrintable(QString::number(plateau)));
@@ -314,7 +314,9 @@ void tst_Cli::refusesToOverwrite() {
     QVERIFY(!history.isEmpty());
 
     // Another scene, so that a run that did go ahead would leave other bytes.
-    const QStringList second = {"run",   kLinear, "--out", dir, "--set", "solver.end_time=2e-5",
+    const QStringList second = {"run",   kLinear,
+                                "--out", dir,
+                                "--set", "solver.end_time=2e-5",
                                 "--set", "chain.automata=60"};
     const Result r2 = runMca(second);
     QVERIFY2(r2.exited(2), qPrintable(r2.describe()));

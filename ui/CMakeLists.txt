@@ -1,4 +1,44 @@
-# mca_ui: Qt widgets, the VTK view and its layers (the only place VTK appears).
-# The GUI arrives with its own issue; until then this is an interface target with no sources.
-add_library(mca_ui INTERFACE)
-target_link_libraries(mca_ui INTERFACE mca_core)
+# mca_ui: Qt widgets, the VTK view and its layers, the controllers (the only place VTK appears).
+#
+# Debian 12's VTK 9.1 (DESIGN.md "CMake facts"): its VTK::mpi target names MPI::MPI_C, so MPI's C
+# component is found first; CommonSystem must be among the components or linking fails; its Qt
+# modules (GUISupportQt, RenderingQt) are built for Qt5 and are never linked: the Qt6 bridge is
+# VtkView.cpp. GLOBAL (CMake >= 3.24) makes the imported targets visible in app/ and tests/ too.
+# VTK is linked privately and no header of this library includes a VTK header, so the
+# executables and tests that use mca_ui see Qt only.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts)
+find_package(MPI REQUIRED COMPONENTS C GLOBAL)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonSystem CommonColor
+  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+  GLOBAL)
+
+add_library(mca_ui STATIC
+  GraphicsSetup.cpp
+  VtkView.cpp
+  AutomataLayer.cpp
+  OffscreenRenderer.cpp
+  OffscreenExport.cpp
+  SceneTypes.cpp
+  SceneDocument.cpp
+  ScenePanel.cpp
+  MaterialEditor.cpp
+  RunController.cpp
+  RunPanel.cpp
+  ViewPanel.cpp
+  LivePlot.cpp
+  CsvExport.cpp
+  MainWindow.cpp
+  LiveBench.cpp
+)
+set_target_properties(mca_ui PROPERTIES AUTOMOC ON)
+target_include_directories(mca_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mca_ui
+  PUBLIC mca_core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts
+  PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS mca_ui MODULES ${VTK_LIBRARIES})
+mca_set_warnings(mca_ui)
+
+# The executables that render call vtk_module_autoinit too (DESIGN.md): GLOBAL above makes VTK's
+# imported targets visible in app/ and tests/, and this variable names them there.
+set(MCA_VTK_LIBRARIES ${VTK_LIBRARIES} PARENT_SCOPE)

@@ -7,12 +7,18 @@
 // The presets are part of the build, not user input: a malformed entry is a defect of the source
 // tree and is reported as std::logic_error, not SceneError. Their values are checked against the
 // scene ranges by tst_SceneIO (a scene naming every preset must round-trip through sceneToJson).
+//
+// The five fields of the pair response are required in a preset; the hardening, fracture and
+// scatter fields are optional, with the MaterialDesc defaults (0 = off, no scatter), as in a scene.
 #include "mca/SceneIO.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace mca {
 namespace detail {
@@ -30,6 +36,34 @@ double presetNumber(const nlohmann::json& entry, const std::string& name, const 
     if (it == entry.end() || !it->is_number())
         presetDefect("materials." + name + "." + key + " is missing or not a number");
     return it->get<double>();
+}
+
+double optionalNumber(const nlohmann::json& entry, const std::string& name, const char* key,
+                      double fallback) {
+    return entry.contains(key) ? presetNumber(entry, name, key) : fallback;
+}
+
+// "scatter": {"distribution": "none" | "uniform" | "normal" | "weibull", "width": w}, with the
+// scene-file meaning (docs/scene-format.md); the range of `width` is checked by tst_SceneIO.
+void presetScatter(const nlohmann::json& entry, const std::string& name, MaterialDesc& m) {
+    const auto it = entry.find("scatter");
+    if (it == entry.end()) return;
+    const std::string path = "materials." + name + ".scatter";
+    if (!it->is_object()) presetDefect(path + " is not an object");
+    std::string distribution = "none";
+    if (const auto d = it->find("distribution"); d != it->end()) {
+        if (!d->is_string()) presetDefect(path + ".distribution is not a string");
+        distribution = d->get<std::string>();
+    }
+    using S = MaterialDesc::Scatter;
+    constexpr std::pair<const char*, S> kNames[] = {
+        {"none", S::None}, {"uniform", S::Uniform}, {"normal", S::Normal}, {"weibull", S::Weibull}};
+    const auto known = std::find_if(std::begin(kNames), std::end(kNames),
+                                    [&](const auto& n) { return distribution == n.first; });
+    if (known == std::end(kNames))
+        presetDefect(path + ".distribution \"" + distribution + "\" is not a distribution");
+    m.scatter = known->second;
+    m.scatterWidth = optionalNumber(*it, name + ".scatter", "width", MaterialDesc{}.scatterWidth);
 }
 
 std::map<std::string, MaterialDesc> parsePresets() {
@@ -54,6 +88,15 @@ std::map<std::string, MaterialDesc> parsePresets() {
         m.b = presetNumber(entry, name, "b");                        // dimensionless
         m.shearModulus = presetNumber(entry, name, "shear_modulus"); // Pa
         m.yieldStress = presetNumber(entry, name, "yield_stress");   // Pa
+        m.hardeningModulus =
+            optionalNumber(entry, name, "hardening_modulus", m.hardeningModulus); // Pa
+        m.tensileStrength =
+            optionalNumber(entry, name, "tensile_strength", m.tensileStrength); // Pa
+        m.failureStrain =
+            optionalNumber(entry, name, "failure_strain", m.failureStrain); // dimensionless
+        m.compressiveStrength =
+            optionalNumber(entry, name, "compressive_strength", m.compressiveStrength); // Pa
+        presetScatter(entry, name, m);
         if (const auto d = entry.find("description"); d != entry.end() && d->is_string())
             m.description = d->get<std::string>();
         presets.emplace(name, std::move(m));

@@ -1,6 +1,8 @@
 // SceneBuilder: the chain of PHYSICS.md 6.1 (1D mode: S = A, Omega0 = A d, no shear).
 #include "mca/SceneBuilder.hpp"
 
+#include "SceneBuilder2D.hpp"
+
 #include <stdexcept>
 
 namespace mca {
@@ -11,6 +13,11 @@ MaterialModel makeMaterialModel(const MaterialDesc& m, const SolverDesc& solver)
     model.density = m.density;
     model.c0 = m.c0;
     model.shearModulus = m.shearModulus;
+    model.yieldStress = m.yieldStress;
+    model.hardeningModulus = m.hardeningModulus;
+    model.tensileStrength = m.tensileStrength;
+    model.failureStrain = m.failureStrain;
+    model.compressiveStrength = m.compressiveStrength;
     const double K = m.bulkModulus();
     model.response = solver.response == ResponseLaw::Linear
                          ? VolumeResponse::linear(K)
@@ -25,6 +32,7 @@ void buildChain(const SceneDesc& scene, Simulation& sim) {
     const double d = scene.solver.automatonSize;
     const auto n = static_cast<std::size_t>(c.automata);
     sim.materials = {makeMaterialModel(scene.material(c.material), scene.solver)};
+    sim.bodyNames = {"chain"};
     const MaterialModel& mat = sim.materials.front();
 
     Automata& a = sim.automata;
@@ -33,15 +41,15 @@ void buildChain(const SceneDesc& scene, Simulation& sim) {
         a.x[k] = a.x0[k] = static_cast<double>(k) * d;
         a.volume0[k] = c.crossSection * d;
         a.mass[k] = mat.density * a.volume0[k];
-        a.invMass[k] = 1.0 / a.mass[k];
+        a.invMassX[k] = a.invMassY[k] = 1.0 / a.mass[k];
     }
     // Automaton 0 is the piston, driven at u towards +x; the last one is fixed (or free).
     a.boundary[0] = Boundary::Driven;
     a.vx[0] = c.drivenVelocity;
-    a.invMass[0] = 0.0;
+    a.invMassX[0] = a.invMassY[0] = 0.0;
     if (c.rightEnd == ChainDesc::RightEnd::Fixed) {
         a.boundary[n - 1] = Boundary::Fixed;
-        a.invMass[n - 1] = 0.0;
+        a.invMassX[n - 1] = a.invMassY[n - 1] = 0.0;
     }
 
     Pairs& p = sim.pairs;
@@ -70,10 +78,11 @@ std::unique_ptr<Simulation> buildSimulation(const SceneDesc& scene) {
     sim->config.timeStepFactor = scene.solver.timeStepFactor;
     sim->config.dtUpdateInterval = scene.solver.timeStepUpdateInterval;
     sim->config.viscosity = scene.solver.viscosity;
+    sim->config.oneDimensional = scene.type == SceneType::Chain;
     switch (scene.type) {
     case SceneType::Chain: buildChain(scene, *sim); break;
-    case SceneType::Compression:
-    case SceneType::Penetration: throw std::invalid_argument("2D scenes are not built yet");
+    case SceneType::Compression: detail::buildCompression(scene, *sim); break;
+    case SceneType::Penetration: detail::buildPenetration(scene, *sim); break;
     }
     sim->initialise();
     return sim;

@@ -10,7 +10,10 @@
 // Within an object, unknown keys are reported first (a misspelt key is a better message than the
 // "required field is missing" it would otherwise cause), then the fields in schema order. At the
 // top level an invalid schema_version comes first of all, since it says how to read the rest.
-// Keys starting with '_' are comments everywhere and are dropped.
+// Keys starting with '_' are comments everywhere and are dropped. A scene has exactly the section
+// of its type ("chain", "compression" or "penetration"); a section of another type is an error.
+// After every field has passed its own check, the cross-field checks run (checkResolution: each
+// 2D body at least 2 automata across), naming the field that fails.
 #include "mca/SceneIO.hpp"
 
 #include <nlohmann/json.hpp>
@@ -27,6 +30,7 @@
 #include <set>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 namespace mca {
 
@@ -60,35 +64,118 @@ using Json = nlohmann::ordered_json;
 constexpr std::size_t kMaxShownValue = 60;       // characters of a value quoted in a message
 constexpr std::size_t kMaxFileBytes = 64u << 20; // a scene is a few kB; refuse /dev/zero & co.
 
-// An allowed interval lo <= x <= hi (or lo < x <= hi when loOpen), in the unit shown.
+// An allowed interval lo <= x <= hi; loOpen / hiOpen exclude a bound. `unit` is shown after it.
 struct Range {
     double lo;
     double hi;
     bool loOpen;
+    bool hiOpen;
     const char* unit;
 };
 
 // The allowed ranges of schema version 1; docs/scene-format.md states the same numbers.
-constexpr Range kDensity{1.0, 1e5, false, "kg/m^3"};
-constexpr Range kSoundSpeed{1.0, 3e4, false, "m/s"};
-constexpr Range kSlope{0.0, 10.0, false, ""};
-constexpr Range kShearModulus{0.0, 2e12, false, "Pa"};
-constexpr Range kYieldStress{0.0, 1e12, true, "Pa"};
-constexpr Range kAutomata{2.0, 1e7, false, ""};
-constexpr Range kVelocity{-1e4, 1e4, false, "m/s"};
-constexpr Range kCrossSection{0.0, 1e6, true, "m^2"};
-constexpr Range kAutomatonSize{1e-9, 10.0, false, "m"};
-constexpr Range kTimeStepFactor{0.0, 1.0, true, ""};
-constexpr Range kEndTime{0.0, 1e3, true, "s"};
-constexpr Range kViscosity{0.0, 10.0, false, ""};
-constexpr Range kUpdateInterval{1.0, 1e6, false, ""};
-constexpr Range kTangentRatio{2.0, 1e4, false, ""};
-constexpr Range kMaxSteps{1.0, 1e12, false, ""};
-constexpr Range kTime{0.0, 1e3, false, "s"};
+constexpr Range kDensity{1.0, 1e5, false, false, "kg/m^3"};
+constexpr Range kSoundSpeed{1.0, 3e4, false, false, "m/s"};
+constexpr Range kSlope{0.0, 10.0, false, false, ""};
+constexpr Range kShearModulus{0.0, 2e12, false, false, "Pa"};
+constexpr Range kYieldStress{0.0, 1e12, true, false, "Pa"};
+constexpr Range kHardening{0.0, 1e12, false, false, "Pa"};
+constexpr Range kStrength{0.0, 1e12, false, false, "Pa"}; // tensile and compressive; 0 = off
+constexpr Range kFailureStrain{0.0, 100.0, false, false, ""};
+constexpr Range kAutomata{2.0, 1e7, false, false, ""};
+constexpr Range kVelocity{-1e4, 1e4, false, false, "m/s"};
+constexpr Range kCrossSection{0.0, 1e6, true, false, "m^2"};
+constexpr Range kAutomatonSize{1e-9, 10.0, false, false, "m"};
+constexpr Range kTimeStepFactor{0.0, 1.0, true, false, ""};
+constexpr Range kEndTime{0.0, 1e3, true, false, "s"};
+constexpr Range kViscosity{0.0, 10.0, false, false, ""};
+constexpr Range kUpdateInterval{1.0, 1e6, false, false, ""};
+constexpr Range kFriction{0.0, 2.0, false, false, ""};
+constexpr Range kContactSkin{0.01, 2.0, false, false, ""}; // in automaton diameters
+constexpr Range kTangentRatio{2.0, 1e4, false, false, ""};
+constexpr Range kMaxSteps{1.0, 1e12, false, false, ""};
+constexpr Range kTime{0.0, 1e3, false, false, "s"};
+// 2D bodies. The lower bounds only keep the numbers sane; the real minimum, 2 automata across,
+// depends on solver.automaton_size and is checked once the whole scene is read.
+constexpr Range kSpecimenSize{1e-6, 10.0, false, false, "m"}; // compression width and height
+constexpr Range kPlateWidth{1e-6, 100.0, false, false, "m"};
+constexpr Range kThickness{1e-6, 10.0, false, false, "m"};
+constexpr Range kRodSize{1e-6, 100.0, false, false, "m"}; // rod width and length
+constexpr Range kGap{0.0, 10.0, false, false, "m"};       // plate gap and rod standoff
+constexpr Range kOrientation{-180.0, 180.0, false, false, "degrees"};
+constexpr Range kObliquity{-89.0, 89.0, false, false, "degrees"};
+constexpr Range kRodVelocity{0.0, 2e4, false, false, "m/s"};
+constexpr Range kEdgeCoefficient{0.0, 1.0, false, false, ""};
+constexpr Range kEdgeLayers{1.0, 100.0, false, false, ""};
+constexpr std::size_t kMaxPlates = 20;
+// solver.seed: any non-negative int64, so that it survives tools that read JSON integers as
+// signed 64-bit numbers.
+constexpr std::uint64_t kMaxSeed = 9223372036854775807u; // 2^63 - 1
+
+// An enumerated field: the value and its name in the file.
+template <class E> struct EnumName {
+    E value;
+    const char* name;
+};
+
+constexpr EnumName<SceneType> kSceneTypes[] = {{SceneType::Chain, "chain"},
+                                               {SceneType::Compression, "compression"},
+                                               {SceneType::Penetration, "penetration"}};
+constexpr EnumName<CompressionDesc::Loading> kLoadings[] = {
+    {CompressionDesc::Loading::Normal, "normal"}, {CompressionDesc::Loading::Shear, "shear"}};
+constexpr EnumName<CompressionDesc::Sides> kSides[] = {
+    {CompressionDesc::Sides::Periodic, "periodic"},
+    {CompressionDesc::Sides::Constrained, "constrained"}};
+constexpr EnumName<EdgeDesc::Kind> kEdgeKinds[] = {{EdgeDesc::Kind::Free, "free"},
+                                                   {EdgeDesc::Kind::Damped, "damped"},
+                                                   {EdgeDesc::Kind::Absorbing, "absorbing"}};
+
+// Strength scatter: the meaning and the allowed range of `width` depend on the distribution.
+struct ScatterKind {
+    MaterialDesc::Scatter value;
+    const char* name;
+    Range width;
+    const char* widthMeaning; // shown in messages, after the range
+};
+constexpr ScatterKind kScatterKinds[] = {
+    // "none" ignores the width; any value another distribution allows is kept, so that switching
+    // the distribution off and on again (in an editor, or with --set) loses nothing.
+    {MaterialDesc::Scatter::None, "none", {0.0, 200.0, false, false, ""}, "which ignores it"},
+    {MaterialDesc::Scatter::Uniform,
+     "uniform",
+     {0.0, 1.0, false, true, ""},
+     "width is its half-width delta"},
+    {MaterialDesc::Scatter::Normal,
+     "normal",
+     {0.0, 0.5, false, false, ""},
+     "width is its coefficient of variation"},
+    {MaterialDesc::Scatter::Weibull,
+     "weibull",
+     {1.0, 200.0, false, false, ""},
+     "width is its Weibull modulus m"},
+};
+
+template <class E, std::size_t N> const char* nameOf(const EnumName<E> (&names)[N], E value) {
+    for (const auto& n : names)
+        if (n.value == value) return n.name;
+    return "unknown";
+}
+
+template <class E, std::size_t N> std::vector<std::string> namesOf(const EnumName<E> (&names)[N]) {
+    std::vector<std::string> list;
+    for (const auto& n : names) list.emplace_back(n.name);
+    return list;
+}
+
+const ScatterKind& scatterKind(MaterialDesc::Scatter value) {
+    for (const auto& k : kScatterKinds)
+        if (k.value == value) return k;
+    return kScatterKinds[0];
+}
 
 bool inRange(double x, const Range& r) {
     // Written so that NaN is out of range.
-    return (r.loOpen ? x > r.lo : x >= r.lo) && x <= r.hi;
+    return (r.loOpen ? x > r.lo : x >= r.lo) && (r.hiOpen ? x < r.hi : x <= r.hi);
 }
 
 // A number as people write it, and as short as still reads back to the same double: 100000,
@@ -113,7 +200,7 @@ std::string formatNumber(double x) {
 
 std::string rangeText(std::string_view name, const Range& r) {
     std::string s = formatNumber(r.lo) + (r.loOpen ? " < " : " <= ") + std::string(name) +
-                    " <= " + formatNumber(r.hi);
+                    (r.hiOpen ? " < " : " <= ") + formatNumber(r.hi);
     if (*r.unit) s += std::string(" ") + r.unit;
     return s;
 }
@@ -391,18 +478,38 @@ public:
         if (doc.contains("schema_version"))
             s.schemaVersion = schemaVersion(doc.at("schema_version"));
         checkKeys(doc, "",
-                  {"schema_version", "type", "name", "description", "materials", "chain", "solver",
-                   "output"});
+                  {"schema_version", "type", "name", "description", "materials", "chain",
+                   "compression", "penetration", "solver", "output"});
         if (!doc.contains("schema_version"))
             missing("schema_version", "the integer " + std::to_string(kSchemaVersion));
-        choice(doc, "", "type", {"chain"}, std::nullopt);
-        s.type = SceneType::Chain; // the only type of schema version 1
+        s.type = enumField(doc, "", "type", kSceneTypes, std::nullopt);
+        // A section of another type would be silently ignored: most likely the type is wrong, or
+        // a section was pasted from another scene. Reported before the fields, as a structural
+        // problem of the document.
+        const std::string type = toString(s.type);
+        for (const auto& t : kSceneTypes)
+            if (t.value != s.type && field(doc, t.name))
+                fail(t.name, std::string(t.name) + ": not allowed for type '" + type +
+                                 "'; a scene has only the section of its type (\"" + type + "\")");
         s.name = stringField(doc, "", "name", "");
         s.description = stringField(doc, "", "description", "");
         readMaterials(doc, s);
-        readChain(object(doc, "", "chain", "an object; required when type is \"chain\""), s);
+        const std::string sectionWhat = "an object; required when type is \"" + type + "\"";
+        const Json* section = object(doc, "", type, sectionWhat);
+        switch (s.type) {
+        case SceneType::Chain:
+            readChain(*section, s);
+            break;
+        case SceneType::Compression:
+            readCompression(*section, s);
+            break;
+        case SceneType::Penetration:
+            readPenetration(*section, s);
+            break;
+        }
         readSolver(object(doc, "", "solver", "an object with at least \"end_time\""), s.solver);
         if (const Json* out = object(doc, "", "output")) readOutput(*out, s.output);
+        checkResolution(s);
         return s;
     }
 
@@ -441,24 +548,61 @@ private:
         return it == obj.end() ? nullptr : &*it;
     }
 
+    // `note` follows the range in the message (when the range depends on another field).
     double numberValue(const Json& v, const std::string& path, std::string_view name,
-                       const Range& r) const {
+                       const Range& r, const std::string& note = "") const {
         if (!v.is_number()) wrongType(path, v, "a number"); // booleans are not numbers
         const double x = v.get<double>();
         if (!inRange(x, r))
-            fail(path, path + " = " + shown(v) + ": out of range; allowed " + rangeText(name, r));
+            fail(path,
+                 path + " = " + shown(v) + ": out of range; allowed " + rangeText(name, r) + note);
         return x;
     }
 
     // `hint` is appended to the "required field is missing" explanation.
     double number(const Json& obj, const std::string& path, const std::string& key, const Range& r,
-                  std::optional<double> fallback, const std::string& hint = "") const {
+                  std::optional<double> fallback, const std::string& hint = "",
+                  const std::string& note = "") const {
         const Json* v = field(obj, key);
         if (!v) {
-            if (!fallback) missing(join(path, key), "a number, " + rangeText(key, r) + hint);
+            if (!fallback) missing(join(path, key), "a number, " + rangeText(key, r) + note + hint);
             return *fallback;
         }
-        return numberValue(*v, join(path, key), key, r);
+        return numberValue(*v, join(path, key), key, r, note);
+    }
+
+    bool boolean(const Json& obj, const std::string& path, const std::string& key,
+                 bool fallback) const {
+        const Json* v = field(obj, key);
+        if (!v) return fallback;
+        if (!v->is_boolean()) wrongType(join(path, key), *v, "a boolean (true or false)");
+        return v->get<bool>();
+    }
+
+    // A 64-bit unsigned integer field (solver.seed). The generic integer() goes through a double,
+    // which holds integers exactly only up to 2^53; here the JSON integer is taken as it is.
+    std::uint64_t unsignedInteger(const Json& obj, const std::string& path, const std::string& key,
+                                  std::uint64_t max, std::uint64_t fallback) const {
+        const std::string p = join(path, key);
+        const Json* v = field(obj, key);
+        if (!v) return fallback;
+        if (!v->is_number()) wrongType(p, *v, "an integer");
+        const std::string allowed = "allowed 0 <= " + key + " <= " + std::to_string(max);
+        const auto outOfRange = [&] {
+            fail(p, p + " = " + shown(*v) + ": out of range; " + allowed);
+        };
+        if (v->is_number_unsigned()) { // nlohmann reads every non-negative integer as unsigned
+            const auto u = v->get<std::uint64_t>();
+            if (u > max) outOfRange();
+            return u;
+        }
+        if (v->is_number_integer()) outOfRange(); // a negative integer
+        const double x = v->get<double>();
+        if (x != std::floor(x)) fail(p, p + " = " + shown(*v) + ": must be an integer; " + allowed);
+        // 2^63 is a double exactly; every integral double below it converts exactly.
+        if (!(x >= 0 && x < 9223372036854775808.0) || static_cast<std::uint64_t>(x) > max)
+            outOfRange();
+        return static_cast<std::uint64_t>(x);
     }
 
     // An integer field accepts 100 and 100.0 but not 100.5. Ranges stay far below 2^53, so the
@@ -514,6 +658,19 @@ private:
         notAllowed(p, *v, quotedList(allowed));
     }
 
+    // choice() for an enumerated field, by its table of names.
+    template <class E, std::size_t N>
+    E enumField(const Json& obj, const std::string& path, const std::string& key,
+                const EnumName<E> (&names)[N],
+                std::optional<std::type_identity_t<E>> fallback) const {
+        const std::string s =
+            choice(obj, path, key, namesOf(names),
+                   fallback ? std::optional<std::string>(nameOf(names, *fallback)) : std::nullopt);
+        for (const auto& n : names)
+            if (s == n.name) return n.value;
+        return names[0].value; // not reached: choice() accepts only these names
+    }
+
     // An object field: nullptr when absent and optional (`requiredWhat` empty).
     const Json* object(const Json& obj, const std::string& path, const std::string& key,
                        const std::string& requiredWhat = "") const {
@@ -545,11 +702,15 @@ private:
 
     // The override rule: fields given replace the preset's; the preset is "preset", else the key
     // itself when it names one (so that --set materials.steel.density=8000 works on a scene that
-    // only names "steel"), else none and every numeric field is required.
+    // only names "steel"), else none and the five fields of the pair response are required. The
+    // hardening, fracture and scatter fields are always optional: 0 (or no scatter) switches
+    // each off, which is what a material that does not mention them means.
     MaterialDesc readMaterial(const Json& obj, const std::string& key,
                               const std::string& path) const {
         checkKeys(obj, path,
-                  {"preset", "description", "density", "c0", "b", "shear_modulus", "yield_stress"});
+                  {"preset", "description", "density", "c0", "b", "shear_modulus", "yield_stress",
+                   "hardening_modulus", "tensile_strength", "failure_strain",
+                   "compressive_strength", "scatter"});
         const auto& presets = materialPresets();
         std::string preset;
         if (field(obj, "preset"))
@@ -575,43 +736,161 @@ private:
         m.shearModulus =
             number(obj, path, "shear_modulus", kShearModulus, base(m.shearModulus), hint);
         m.yieldStress = number(obj, path, "yield_stress", kYieldStress, base(m.yieldStress), hint);
+        m.hardeningModulus = number(obj, path, "hardening_modulus", kHardening, m.hardeningModulus);
+        m.tensileStrength = number(obj, path, "tensile_strength", kStrength, m.tensileStrength);
+        m.failureStrain = number(obj, path, "failure_strain", kFailureStrain, m.failureStrain);
+        m.compressiveStrength =
+            number(obj, path, "compressive_strength", kStrength, m.compressiveStrength);
+        if (const Json* scatter = object(obj, path, "scatter"))
+            readScatter(*scatter, join(path, "scatter"), m);
         m.description = stringField(obj, path, "description", m.description);
         return m;
     }
 
-    void readChain(const Json* chain, SceneDesc& s) const {
-        const std::string path = "chain";
-        checkKeys(*chain, path,
-                  {"automata", "material", "driven_velocity", "cross_section", "right_end"});
-        ChainDesc& c = s.chain;
-        c.automata = integer(*chain, path, "automata", kAutomata, std::nullopt);
+    // A "scatter" object replaces the preset's scatter as a whole (its absent fields take their
+    // defaults, not the preset's): a distribution and its width only make sense together.
+    void readScatter(const Json& obj, const std::string& path, MaterialDesc& m) const {
+        checkKeys(obj, path, {"distribution", "width"});
+        std::vector<std::string> names;
+        for (const auto& k : kScatterKinds) names.emplace_back(k.name);
+        const std::string name = choice(obj, path, "distribution", names, "none");
+        const ScatterKind* kind = &kScatterKinds[0];
+        for (const auto& k : kScatterKinds)
+            if (name == k.name) kind = &k;
+        m.scatter = kind->value;
+        const std::string note =
+            std::string(" for distribution \"") + kind->name + "\" (" + kind->widthMeaning + ")";
+        // The default 0.1 suits uniform and normal; no Weibull modulus is a sensible default.
+        const bool needsWidth = kind->value == MaterialDesc::Scatter::Weibull;
+        const std::optional<double> fallback =
+            needsWidth ? std::nullopt : std::optional<double>(MaterialDesc{}.scatterWidth);
+        m.scatterWidth = number(obj, path, "width", kind->width, fallback, "", note);
+    }
 
+    // The "material" field of a body: a key of "materials", or a preset, which is then added to
+    // the resolved materials as if the scene had "<preset>": {} (so SceneDesc::material() finds
+    // every material a body names).
+    std::string bodyMaterial(const Json& obj, const std::string& path, SceneDesc& s) const {
+        const std::string p = join(path, "material");
         const std::string allowedMaterials =
             "a key of \"materials\" or a preset (" + presetList() + ")";
-        const Json* material = field(*chain, "material");
-        if (!material) missing("chain.material", allowedMaterials);
-        if (!material->is_string()) wrongType("chain.material", *material, "a string");
-        c.material = material->get<std::string>();
-        if (!s.materials.count(c.material)) {
-            const auto preset = materialPresets().find(c.material);
+        const Json* material = field(obj, "material");
+        if (!material) missing(p, allowedMaterials);
+        if (!material->is_string()) wrongType(p, *material, "a string");
+        const std::string key = material->get<std::string>();
+        if (!s.materials.count(key)) {
+            const auto preset = materialPresets().find(key);
             if (preset == materialPresets().end())
-                fail("chain.material", "chain.material = " + shown(*material) +
-                                           ": unknown material; allowed: " + allowedMaterials);
-            s.materials[c.material] = preset->second; // name == preset == the key
+                fail(p, p + " = " + shown(*material) +
+                            ": unknown material; allowed: " + allowedMaterials);
+            s.materials[key] = preset->second; // name == preset == the key
         }
+        return key;
+    }
 
-        c.drivenVelocity = number(*chain, path, "driven_velocity", kVelocity, std::nullopt);
-        c.crossSection = number(*chain, path, "cross_section", kCrossSection, 1.0);
-        c.rightEnd = choice(*chain, path, "right_end", {"fixed", "free"}, "fixed") == "free"
+    void readChain(const Json& chain, SceneDesc& s) const {
+        const std::string path = "chain";
+        checkKeys(chain, path,
+                  {"automata", "material", "driven_velocity", "cross_section", "right_end"});
+        ChainDesc& c = s.chain;
+        c.automata = integer(chain, path, "automata", kAutomata, std::nullopt);
+        c.material = bodyMaterial(chain, path, s);
+        c.drivenVelocity = number(chain, path, "driven_velocity", kVelocity, std::nullopt);
+        c.crossSection = number(chain, path, "cross_section", kCrossSection, 1.0);
+        c.rightEnd = choice(chain, path, "right_end", {"fixed", "free"}, "fixed") == "free"
                          ? ChainDesc::RightEnd::Free
                          : ChainDesc::RightEnd::Fixed;
+    }
+
+    void readCompression(const Json& obj, SceneDesc& s) const {
+        const std::string path = "compression";
+        checkKeys(obj, path,
+                  {"width", "height", "material", "velocity", "loading", "sides", "orientation"});
+        const CompressionDesc defaults;
+        CompressionDesc& c = s.compression;
+        c.width = number(obj, path, "width", kSpecimenSize, std::nullopt);
+        c.height = number(obj, path, "height", kSpecimenSize, std::nullopt);
+        c.material = bodyMaterial(obj, path, s);
+        c.velocity = number(obj, path, "velocity", kVelocity, std::nullopt);
+        c.loading = enumField(obj, path, "loading", kLoadings, defaults.loading);
+        c.sides = enumField(obj, path, "sides", kSides, defaults.sides);
+        c.orientation = number(obj, path, "orientation", kOrientation, defaults.orientation);
+        // Periodic sides join the left column to the right one: only the two orientations whose
+        // lattice repeats along x (close-packed rows along x or along y) can be made periodic.
+        if (c.sides == CompressionDesc::Sides::Periodic && c.orientation != 0.0 &&
+            c.orientation != 30.0)
+            fail("compression.orientation",
+                 "compression.orientation = " + shown(obj.at("orientation")) +
+                     ": not allowed with compression.sides = \"periodic\"; allowed values: 0, 30 "
+                     "(any -180 <= orientation <= 180 degrees with sides \"constrained\")");
+    }
+
+    void readPenetration(const Json& obj, SceneDesc& s) const {
+        const std::string path = "penetration";
+        checkKeys(obj, path, {"plates", "rod", "edges"});
+        PenetrationDesc& p = s.penetration;
+
+        const std::string platesPath = "penetration.plates";
+        const std::string platesWhat =
+            "an array of 1 to " + std::to_string(kMaxPlates) + " plate objects";
+        const Json* plates = field(obj, "plates");
+        if (!plates) missing(platesPath, platesWhat);
+        if (!plates->is_array()) wrongType(platesPath, *plates, platesWhat);
+        if (plates->empty() || plates->size() > kMaxPlates)
+            fail(platesPath, platesPath + " = " + shown(*plates) + ": has " +
+                                 std::to_string(plates->size()) + " plates; allowed 1 to " +
+                                 std::to_string(kMaxPlates));
+        p.plates.clear();
+        for (std::size_t i = 0; i < plates->size(); ++i) {
+            const std::string ppath = platesPath + "." + std::to_string(i);
+            const Json& pj = (*plates)[i];
+            if (!pj.is_object()) wrongType(ppath, pj, "an object");
+            checkKeys(pj, ppath, {"width", "thickness", "gap", "material", "orientation"});
+            const PlateDesc defaults;
+            PlateDesc plate;
+            plate.width = number(pj, ppath, "width", kPlateWidth, std::nullopt);
+            plate.thickness = number(pj, ppath, "thickness", kThickness, std::nullopt);
+            plate.gap = number(pj, ppath, "gap", kGap, defaults.gap);
+            plate.material = bodyMaterial(pj, ppath, s);
+            plate.orientation =
+                number(pj, ppath, "orientation", kOrientation, defaults.orientation);
+            p.plates.push_back(std::move(plate));
+        }
+
+        const std::string rpath = "penetration.rod";
+        const Json& rod =
+            *object(obj, path, "rod", "an object with width, length, velocity and material");
+        checkKeys(
+            rod, rpath,
+            {"width", "length", "velocity", "obliquity", "standoff", "material", "orientation"});
+        const RodDesc rodDefaults;
+        RodDesc& r = p.rod;
+        r.width = number(rod, rpath, "width", kRodSize, std::nullopt);
+        r.length = number(rod, rpath, "length", kRodSize, std::nullopt);
+        r.velocity = number(rod, rpath, "velocity", kRodVelocity, std::nullopt);
+        r.obliquity = number(rod, rpath, "obliquity", kObliquity, rodDefaults.obliquity);
+        r.standoff = number(rod, rpath, "standoff", kGap, rodDefaults.standoff);
+        r.material = bodyMaterial(rod, rpath, s);
+        r.orientation = number(rod, rpath, "orientation", kOrientation, rodDefaults.orientation);
+
+        p.edges = EdgeDesc{};
+        if (const Json* edges = object(obj, path, "edges")) {
+            const std::string epath = "penetration.edges";
+            checkKeys(*edges, epath, {"kind", "coefficient", "layers"});
+            const EdgeDesc defaults;
+            p.edges.kind = enumField(*edges, epath, "kind", kEdgeKinds, defaults.kind);
+            p.edges.coefficient =
+                number(*edges, epath, "coefficient", kEdgeCoefficient, defaults.coefficient);
+            p.edges.layers = integer(*edges, epath, "layers", kEdgeLayers, defaults.layers);
+        }
     }
 
     void readSolver(const Json* solver, SolverDesc& d) const {
         const std::string path = "solver";
         checkKeys(*solver, path,
                   {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
-                   "time_step_update_interval", "capped_tangent_ratio", "max_steps"});
+                   "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
+                   "contact_skin", "seed", "capped_tangent_ratio", "max_steps"});
         const SolverDesc defaults;
         d.automatonSize =
             number(*solver, path, "automaton_size", kAutomatonSize, defaults.automatonSize);
@@ -624,16 +903,57 @@ private:
                          : ResponseLaw::ShockAdiabat;
         if (const Json* v = object(*solver, path, "viscosity")) {
             const std::string vpath = "solver.viscosity";
-            checkKeys(*v, vpath, {"quadratic", "linear"});
+            checkKeys(*v, vpath, {"quadratic", "linear", "shear"});
             d.viscosity.quadratic =
                 number(*v, vpath, "quadratic", kViscosity, defaults.viscosity.quadratic);
             d.viscosity.linear = number(*v, vpath, "linear", kViscosity, defaults.viscosity.linear);
+            d.viscosity.shear = number(*v, vpath, "shear", kViscosity, defaults.viscosity.shear);
         }
         d.timeStepUpdateInterval = integer(*solver, path, "time_step_update_interval",
                                            kUpdateInterval, defaults.timeStepUpdateInterval);
+        d.manyBody = boolean(*solver, path, "many_body", defaults.manyBody);
+        d.plasticity = boolean(*solver, path, "plasticity", defaults.plasticity);
+        d.fracture = boolean(*solver, path, "fracture", defaults.fracture);
+        d.friction = number(*solver, path, "friction", kFriction, defaults.friction);
+        d.contactSkin = number(*solver, path, "contact_skin", kContactSkin, defaults.contactSkin);
+        d.seed = unsignedInteger(*solver, path, "seed", kMaxSeed, defaults.seed);
         d.cappedTangentRatio = number(*solver, path, "capped_tangent_ratio", kTangentRatio,
                                       defaults.cappedTangentRatio);
         d.maxStepsGuard = number(*solver, path, "max_steps", kMaxSteps, defaults.maxStepsGuard);
+    }
+
+    // The cross-field check of 2D scenes, once every field is known: a body must be at least 2
+    // automata across in each direction, or the lattice fill gives it no interior pair to load
+    // (and a body thinner than one automaton would silently vanish).
+    void checkResolution(const SceneDesc& s) const {
+        const double d = s.solver.automatonSize;
+        // Doubling is exact in binary, so a size written as exactly 2 d passes without a
+        // tolerance.
+        const auto atLeastTwo = [&](const std::string& path, double size) {
+            if (size >= 2 * d) return;
+            const std::string name = path.substr(path.rfind('.') + 1);
+            fail(path,
+                 path + " = " + formatNumber(size) +
+                     ": smaller than 2 automata of solver.automaton_size = " + formatNumber(d) +
+                     "; allowed " + name + " >= " + formatNumber(2 * d) + " m");
+        };
+        switch (s.type) {
+        case SceneType::Chain:
+            return; // 1D: chain.automata >= 2 is checked with the field
+        case SceneType::Compression:
+            atLeastTwo("compression.width", s.compression.width);
+            atLeastTwo("compression.height", s.compression.height);
+            return;
+        case SceneType::Penetration:
+            for (std::size_t i = 0; i < s.penetration.plates.size(); ++i) {
+                const std::string p = "penetration.plates." + std::to_string(i);
+                atLeastTwo(p + ".width", s.penetration.plates[i].width);
+                atLeastTwo(p + ".thickness", s.penetration.plates[i].thickness);
+            }
+            atLeastTwo("penetration.rod.width", s.penetration.rod.width);
+            atLeastTwo("penetration.rod.length", s.penetration.rod.length);
+            return;
+        }
     }
 
     void readOutput(const Json& out, OutputDesc& o) const {
@@ -681,27 +1001,82 @@ std::string sceneToJson(const SceneDesc& scene) {
         mj["b"] = m.b;
         mj["shear_modulus"] = m.shearModulus;
         mj["yield_stress"] = m.yieldStress;
+        mj["hardening_modulus"] = m.hardeningModulus;
+        mj["tensile_strength"] = m.tensileStrength;
+        mj["failure_strain"] = m.failureStrain;
+        mj["compressive_strength"] = m.compressiveStrength;
+        mj["scatter"] = {{"distribution", scatterKind(m.scatter).name}, {"width", m.scatterWidth}};
         materials[key] = std::move(mj);
     }
     j["materials"] = std::move(materials);
 
-    const ChainDesc& c = scene.chain;
-    j["chain"] = {{"automata", c.automata},
-                  {"material", c.material},
-                  {"driven_velocity", c.drivenVelocity},
-                  {"cross_section", c.crossSection},
-                  {"right_end", c.rightEnd == ChainDesc::RightEnd::Free ? "free" : "fixed"}};
+    // Only the section of the scene's type: a section of another type is an error when read.
+    switch (scene.type) {
+    case SceneType::Chain: {
+        const ChainDesc& c = scene.chain;
+        j["chain"] = {{"automata", c.automata},
+                      {"material", c.material},
+                      {"driven_velocity", c.drivenVelocity},
+                      {"cross_section", c.crossSection},
+                      {"right_end", c.rightEnd == ChainDesc::RightEnd::Free ? "free" : "fixed"}};
+        break;
+    }
+    case SceneType::Compression: {
+        const CompressionDesc& c = scene.compression;
+        j["compression"] = {{"width", c.width},
+                            {"height", c.height},
+                            {"material", c.material},
+                            {"velocity", c.velocity},
+                            {"loading", nameOf(kLoadings, c.loading)},
+                            {"sides", nameOf(kSides, c.sides)},
+                            {"orientation", c.orientation}};
+        break;
+    }
+    case SceneType::Penetration: {
+        const PenetrationDesc& p = scene.penetration;
+        Json plates = Json::array();
+        for (const PlateDesc& plate : p.plates)
+            plates.push_back({{"width", plate.width},
+                              {"thickness", plate.thickness},
+                              {"gap", plate.gap},
+                              {"material", plate.material},
+                              {"orientation", plate.orientation}});
+        const RodDesc& r = p.rod;
+        j["penetration"] = {{"plates", std::move(plates)},
+                            {"rod",
+                             {{"width", r.width},
+                              {"length", r.length},
+                              {"velocity", r.velocity},
+                              {"obliquity", r.obliquity},
+                              {"standoff", r.standoff},
+                              {"material", r.material},
+                              {"orientation", r.orientation}}},
+                            {"edges",
+                             {{"kind", nameOf(kEdgeKinds, p.edges.kind)},
+                              {"coefficient", p.edges.coefficient},
+                              {"layers", p.edges.layers}}}};
+        break;
+    }
+    }
 
     const SolverDesc& d = scene.solver;
-    j["solver"] = {
-        {"automaton_size", d.automatonSize},
-        {"time_step_factor", d.timeStepFactor},
-        {"end_time", d.endTime},
-        {"response", toString(d.response)},
-        {"viscosity", {{"quadratic", d.viscosity.quadratic}, {"linear", d.viscosity.linear}}},
-        {"time_step_update_interval", d.timeStepUpdateInterval},
-        {"capped_tangent_ratio", d.cappedTangentRatio},
-        {"max_steps", d.maxStepsGuard}};
+    j["solver"] = {{"automaton_size", d.automatonSize},
+                   {"time_step_factor", d.timeStepFactor},
+                   {"end_time", d.endTime},
+                   {"response", toString(d.response)},
+                   {"viscosity",
+                    {{"quadratic", d.viscosity.quadratic},
+                     {"linear", d.viscosity.linear},
+                     {"shear", d.viscosity.shear}}},
+                   {"time_step_update_interval", d.timeStepUpdateInterval},
+                   {"many_body", d.manyBody},
+                   {"plasticity", d.plasticity},
+                   {"fracture", d.fracture},
+                   {"friction", d.friction},
+                   {"contact_skin", d.contactSkin},
+                   {"seed", d.seed},
+                   {"capped_tangent_ratio", d.cappedTangentRatio},
+                   {"max_steps", d.maxStepsGuard}};
 
     j["output"] = {{"history_interval", scene.output.historyInterval},
                    {"profile_times", scene.output.profileTimes}};

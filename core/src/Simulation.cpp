@@ -25,7 +25,7 @@ std::string Instability::message() const {
 
 double EnergyBalance::relativeError() const {
     const double scale = std::max({std::abs(initial), std::abs(boundaryWork), 1e-300});
-    return (mechanical() + viscous - initial - boundaryWork) / scale;
+    return (mechanical() + dissipated() - initial - boundaryWork) / scale;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -38,8 +38,8 @@ void Simulation::stageHalfKickDrift() {
     const double h = 0.5 * dt_;
     const std::size_t n = a.size();
     for (std::size_t k = 0; k < n; ++k) {
-        a.vx[k] += h * a.fx[k] * a.invMass[k];
-        a.vy[k] += h * a.fy[k] * a.invMass[k];
+        a.vx[k] += h * a.fx[k] * a.invMassX[k];
+        a.vy[k] += h * a.fy[k] * a.invMassY[k];
         a.x[k] += dt_ * a.vx[k];
         a.y[k] += dt_ * a.vy[k];
     }
@@ -133,8 +133,8 @@ void Simulation::stageHalfKickBoundaries() {
     const std::size_t n = a.size();
     bool finite = true;
     for (std::size_t k = 0; k < n; ++k) {
-        a.vx[k] += h * a.fx[k] * a.invMass[k];
-        a.vy[k] += h * a.fy[k] * a.invMass[k];
+        a.vx[k] += h * a.fx[k] * a.invMassX[k];
+        a.vy[k] += h * a.fy[k] * a.invMassY[k];
         finite &= std::isfinite(a.vx[k]) && std::isfinite(a.vy[k]);
     }
     viscousWork_ += viscousPower_ * dt_;
@@ -165,17 +165,22 @@ void Simulation::initialise() {
     driven_.clear();
     for (std::size_t k = 0; k < automata.size(); ++k)
         if (automata.boundary[k] == Boundary::Driven) driven_.push_back(static_cast<std::int32_t>(k));
-    // Forces at t = 0 from the initial positions; the rates are zero.
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-        pairs.r[k] = automata.x[pairs.j[k]] - automata.x[pairs.i[k]];
-        pairs.eps[k] = (pairs.r[k] - pairs.r0[k]) / pairs.r0[k];
-        pairs.epsRate[k] = 0.0;
-        pairs.sigmaVisc[k] = 0.0;
-        const auto& mi = materials[automata.material[pairs.i[k]]];
-        const auto& mj = materials[automata.material[pairs.j[k]]];
-        pairs.sigma[k] = 0.5 * (mi.response.stress(pairs.eps[k]) + mj.response.stress(pairs.eps[k]));
+    if (config.oneDimensional) {
+        // Forces at t = 0 from the initial positions; the rates are zero.
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            pairs.r[k] = automata.x[pairs.j[k]] - automata.x[pairs.i[k]];
+            pairs.eps[k] = (pairs.r[k] - pairs.r0[k]) / pairs.r0[k];
+            pairs.epsRate[k] = 0.0;
+            pairs.sigmaVisc[k] = 0.0;
+            const auto& mi = materials[automata.material[pairs.i[k]]];
+            const auto& mj = materials[automata.material[pairs.j[k]]];
+            pairs.sigma[k] =
+                0.5 * (mi.response.stress(pairs.eps[k]) + mj.response.stress(pairs.eps[k]));
+        }
+        stagePairForces1D();
+    } else {
+        initialise2D();
     }
-    stagePairForces1D();
     lastDrivenPower_ = drivenPower();
     dt_ = 0.0;
     updateTimeStep();
@@ -204,6 +209,10 @@ void Simulation::step() {
 // current strains, lowered by the viscosity factor sqrt(1+z^2) - z. dt = C dt_stable; it shrinks
 // at once and grows by at most 5 % per update.
 void Simulation::updateTimeStep() {
+    if (!config.oneDimensional) {
+        updateTimeStep2D();
+        return;
+    }
     double maxC2 = 0.0, maxC0 = 0.0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         for (const std::int32_t id : {pairs.i[k], pairs.j[k]}) {
@@ -225,15 +234,38 @@ void Simulation::updateTimeStep() {
 EnergyBalance Simulation::energy() const {
     EnergyBalance e;
     const auto& a = automata;
-    for (std::size_t k = 0; k < a.size(); ++k)
+    const double d = config.referenceSize;
+    for (std::size_t k = 0; k < a.size(); ++k) {
         e.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const auto& mi = materials[a.material[pairs.i[k]]];
-        const auto& mj = materials[a.material[pairs.j[k]]];
-        const double w = 0.5 * (mi.response.energy(pairs.eps[k]) + mj.response.energy(pairs.eps[k]));
-        e.elastic += w * pairs.area[k] * pairs.r0[k];
+        e.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
+    }
+    if (config.oneDimensional) {
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const auto& mi = materials[a.material[pairs.i[k]]];
+            const auto& mj = materials[a.material[pairs.j[k]]];
+            const double w =
+                0.5 * (mi.response.energy(pairs.eps[k]) + mj.response.energy(pairs.eps[k]));
+            e.elastic += w * pairs.area[k] * pairs.r0[k];
+        }
+    } else {
+        // Volumetric part per automaton, deviatoric and shear parts per pair side (s^2 + tau^2)/4G
+        // over the side's volume S q0 (the sides of an interior automaton add up to its energy).
+        if (config.manyBody)
+            for (std::size_t k = 0; k < a.size(); ++k)
+                e.elastic += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+        const auto& p = pairs;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            if (!p.active[k]) continue;
+            const double Gi = materials[a.material[p.i[k]]].shearModulus;
+            const double Gj = materials[a.material[p.j[k]]].shearModulus;
+            e.elastic += p.area[k] * (p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4 * Gi) +
+                                      p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4 * Gj));
+        }
     }
     e.viscous = viscousWork_;
+    e.plastic = plasticWork_;
+    e.fracture = fractureWork_;
+    e.damping = dampingWork_;
     e.boundaryWork = boundaryWork_;
     e.initial = initialEnergy_;
     return e;

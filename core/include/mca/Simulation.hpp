@@ -16,6 +16,7 @@
 #include "mca/State.hpp"
 #include "mca/VolumeResponse.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,7 +29,13 @@ struct MaterialModel {
     double density = 0.0;  // rho0, kg/m^3
     double c0 = 0.0;       // bulk sound speed, m/s
     double shearModulus = 0.0;
+    double yieldStress = 0.0;      // sigma_Y0, Pa
+    double hardeningModulus = 0.0; // H, Pa
+    double tensileStrength = 0.0;  // fracture thresholds (PHYSICS.md 3.2); 0 = criterion off
+    double failureStrain = 0.0;
+    double compressiveStrength = 0.0;
     VolumeResponse response;
+    double shearSpeed() const { return std::sqrt(shearModulus / density); } // c_s, m/s
 };
 
 struct Instability {
@@ -45,9 +52,13 @@ struct EnergyBalance {
     double kinetic = 0.0;        // J (per unit thickness where 2D)
     double elastic = 0.0;        // J, stored in pair cells
     double viscous = 0.0;        // J dissipated by the artificial viscosity so far
+    double plastic = 0.0;        // J dissipated by plasticity so far (2D)
+    double fracture = 0.0;       // J released by pairs switching to unlinked (2D)
+    double damping = 0.0;        // J removed at damped or absorbing edges (2D)
     double boundaryWork = 0.0;   // J done on the system by prescribed-velocity automata so far
     double initial = 0.0;        // J, kinetic + elastic at t = 0
     double mechanical() const { return kinetic + elastic; }
+    double dissipated() const { return viscous + plastic + fracture + damping; }
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
     double relativeError() const;
 };
@@ -67,11 +78,18 @@ public:
         int dtUpdateInterval = 10;
         ViscosityDesc viscosity;
         double energyBlowUpFactor = 2.0; // stop when E_mech > factor * (E0 + W_b) + slack
+        bool oneDimensional = true;      // the chain's 1D mode (PHYSICS.md 6.1)
+        bool manyBody = true;            // 2D: the volumetric term of PHYSICS.md 2.3
+        double periodicWidth = 0.0;      // 2D: period along x, m (0: not periodic)
+        double friction = 0.1;           // Coulomb mu of unlinked pairs
+        double contactSkin = 0.2;        // cell-list skin, in d0
+        double edgeDamping = 0.1;        // kappa of damped edges, per step
     };
 
     Automata automata;
     Pairs pairs;
     std::vector<MaterialModel> materials;
+    std::vector<std::string> bodyNames; // indexed by Automata::body
     std::vector<Stage> stages;
     Config config;
 
@@ -81,6 +99,25 @@ public:
     void stagePairResponse1D();
     void stagePairForces1D();
     void stageHalfKickBoundaries();
+    // 2D stages (PHYSICS.md 5, in order).
+    void stageHalfKickDrift2D();
+    void stageContactSearch();
+    void stagePairKinematics2D();
+    void stageAutomatonVolume();
+    void stagePairTrialStress();
+    void stagePlasticity();
+    void stageFracture();
+    void stagePairForces2D();
+    void stageHalfKickBoundaries2D();
+
+    // Homogenised deviatoric stress (dxx, dyy, dxy) and von Mises stress of every automaton from
+    // the current pair forces (PHYSICS.md 3.1 step 1-3); the plasticity stage does this itself.
+    void homogeniseStress();
+    // Number of linked pairs switched to unlinked so far.
+    std::int64_t brokenPairs() const { return brokenPairs_; }
+    // Number of contact (non-lattice) pairs currently in the pair list.
+    std::size_t contactPairs() const { return pairs.size() - latticePairs_; }
+    void setLatticePairCount(std::size_t n) { latticePairs_ = n; }
 
     // Called once after the state is built: forces at t = 0, first dt, initial energy.
     void initialise();
@@ -115,6 +152,21 @@ private:
     double dtStable_ = 0.0;
     std::int64_t steps_ = 0;
     double maxCompressionRate_ = 0.0; // max |eps_rate| over compressing cells in the last step
+    void updateTimeStep2D();
+    void initialise2D();
+    double sideStress(std::size_t k, bool sideJ) const; // sigma_i(j) or sigma_j(i), Pa
+
+    std::int64_t brokenPairs_ = 0;
+    std::size_t latticePairs_ = 0;
+    double plasticWork_ = 0.0;     // J dissipated by the radial return
+    double fractureWork_ = 0.0;    // J released when pairs unlinked
+    double dampingWork_ = 0.0;     // J removed by damped and absorbing edges
+    // Cell list of the contact search.
+    std::vector<std::int32_t> cellStart_, cellNext_;
+    std::vector<double> xAtBuild_, yAtBuild_;
+    bool contactsBuilt_ = false;
+    // Lattice neighbours of each automaton (CSR), to tell a contact from a lattice pair.
+    std::vector<std::int32_t> nbrStart_, nbrList_;
     double viscousWork_ = 0.0;
     double viscousPower_ = 0.0; // W absorbed by the viscosity in the last step
     double boundaryWork_ = 0.0;

@@ -19,52 +19,101 @@ enum class Boundary : std::uint8_t {
 
 enum class PairState : std::uint8_t { Linked = 0, Unlinked = 1 };
 
+// Edge flags of 2D bodies (PHYSICS.md 4.2), a bit set per automaton.
+enum EdgeFlag : std::uint8_t {
+    kEdgeDamped = 1,     // V_x <- (1 - kappa) V_x every step
+    kEdgeAbsorbing = 2,  // Lysmer-Kuhlemeyer viscous force
+};
+
 struct Automata {
     // Kinematics.
     std::vector<double> x, y;   // centre, m
     std::vector<double> vx, vy; // velocity, m/s
-    std::vector<double> fx, fy; // total force of the current step, N
+    std::vector<double> fx, fy; // total force of the current step, N (per metre of thickness in 2D)
+    std::vector<double> theta, omega, torque; // rotation (rad), its rate (rad/s), torque (N m)
     // Reference properties.
     std::vector<double> x0, y0;    // reference centre, m
     std::vector<double> mass;      // m = rho0 Omega0, kg
-    std::vector<double> invMass;   // 1/m, 0 for kinematically prescribed automata
+    std::vector<double> invMassX;  // 1/m, 0 where V_x is prescribed (fixed, driven, constrained)
+    std::vector<double> invMassY;  // 1/m, 0 where V_y is prescribed
+    std::vector<double> invInertia; // 1/J with J = m d^2/8; 0 for fixed and driven automata
     std::vector<double> volume0;   // Omega0, m^3
     std::vector<std::uint16_t> material;
+    std::vector<std::uint16_t> body;
     std::vector<Boundary> boundary;
+    std::vector<std::uint8_t> edge; // EdgeFlag bits
     std::vector<std::uint8_t> cappedOnce; // 1 once the automaton entered the capped branch
+    // Response state (2D).
+    std::vector<double> epsV;     // volumetric strain (Omega - Omega0)/Omega0 (seed eq 2-3)
+    std::vector<double> dEpsV;    // its increment over the last step
+    std::vector<double> sigmaM;   // mean stress f_EOS(epsV) + q, Pa (tension positive)
+    std::vector<double> viscQ;    // the artificial-viscosity part q of sigmaM, Pa (<= 0)
+    std::vector<double> volSum;   // scratch: sum of S (q - q0) over the automaton's pairs, m^3
+    std::vector<double> dxx, dyy, dxy; // homogenised deviatoric stress of the pairs, Pa
+    std::vector<double> returnFactor;  // radial-return factor M of the last step (1 = elastic)
+    std::vector<double> vonMises; // 3D von Mises stress of the homogenised stress, Pa
+    std::vector<double> epsP;     // equivalent plastic strain
+    std::vector<double> xi;       // strength scatter multiplier (PHYSICS.md 4.3)
+    std::vector<std::uint8_t> linked0; // linked pairs at the start
+    std::vector<std::uint8_t> broken;  // of those, now unlinked
 
     std::size_t size() const { return x.size(); }
 
     void resize(std::size_t n) {
-        for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &x0, &y0, &mass, &invMass, &volume0})
+        for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
+                        &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
+                        &viscQ, &volSum, &dxx, &dyy, &dxy, &vonMises, &epsP})
             v->assign(n, 0.0);
+        returnFactor.assign(n, 1.0);
+        xi.assign(n, 1.0);
         material.assign(n, 0);
+        body.assign(n, 0);
         boundary.assign(n, Boundary::Free);
-        cappedOnce.assign(n, 0);
+        for (auto* v : {&edge, &cappedOnce, &linked0, &broken}) v->assign(n, 0);
     }
 };
 
 // A pair (i, j), i < j, stored once. In the 1D mode of the chain (PHYSICS.md 6.1, see
 // docs/physics-notes.md) each pair is one cell of reference length r0 split equally between its two
 // automata, and eps is the cell's volumetric strain.
+//
+// In 2D (PHYSICS.md 1.3, 2.2) each side keeps its contact-point distance q, its deviatoric central
+// specific force s and its tangential specific force tau; the increments of the last step are kept
+// for the stages that follow the kinematics. Contacts (unlinked pairs found by the cell list) are
+// appended after the lattice pairs and carry the same data.
 struct Pairs {
     std::vector<std::int32_t> i, j;
     std::vector<double> r0;       // reference centre distance, m
-    std::vector<double> area;     // contact "square" S_ij, m^2
+    std::vector<double> area;     // contact "square" S_ij, m^2 (per metre of thickness in 2D)
     std::vector<double> r;        // current centre distance (signed along x in 1D), m
-    std::vector<double> eps;      // central (volumetric) strain of the pair's cell
-    std::vector<double> epsRate;  // its rate, 1/s
+    std::vector<double> eps;      // 1D: central (volumetric) strain of the pair's cell
+    std::vector<double> epsRate;  // 1D: its rate, 1/s
     std::vector<double> sigma;    // applied central specific force, Pa, tension positive
-    std::vector<double> sigmaVisc; // viscous part of sigma, Pa (<= 0)
+    std::vector<double> sigmaVisc; // 1D: viscous part of sigma, Pa (<= 0)
     std::vector<PairState> state;
+    // 2D.
+    std::vector<double> nx, ny;       // unit vector from i to j
+    std::vector<double> q0i, q0j;     // reference contact-point distances, m
+    std::vector<double> qi, qj;       // current contact-point distances, q_i + q_j = r
+    std::vector<double> dEpsI, dEpsJ; // central strain increments of the last step
+    std::vector<double> dGamI, dGamJ; // shear increments of the last step
+    std::vector<double> sI, sJ;       // deviatoric central specific force per side, Pa
+    std::vector<double> tauI, tauJ;   // tangential specific force per side, Pa
+    std::vector<double> tau;          // applied tangential specific force, Pa
+    std::vector<double> slipRate;     // relative slip rate at the contact point, m/s
+    std::vector<std::uint8_t> active; // 1 while the pair carries force (linked, or in contact)
 
     std::size_t size() const { return i.size(); }
 
     void resize(std::size_t n) {
         i.assign(n, 0);
         j.assign(n, 0);
-        for (auto* v : {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc}) v->assign(n, 0.0);
+        for (auto* v : {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j,
+                        &qi, &qj, &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau,
+                        &slipRate})
+            v->assign(n, 0.0);
         state.assign(n, PairState::Linked);
+        active.assign(n, 1);
     }
 };
 

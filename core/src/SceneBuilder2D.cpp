@@ -1,0 +1,358 @@
+// SceneBuilder2D: the 2D scenes on the hexagonal lattice (PHYSICS.md 1.1, 4.2-4.3): the uniaxial
+// strain specimen and the plates + rod of the penetration scene.
+//
+// Geometry (PHYSICS.md 1.1): discs of diameter d, unit thickness b = 1 m, Omega0 = (sqrt3/2) d^2,
+// m = rho0 Omega0, J = m d^2/8, linked pairs between lattice neighbours with r0 = d,
+// S = d/sqrt3 and q0 = d/2 on both sides. No pairs cross between bodies.
+#include "SceneBuilder2D.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace mca::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const double kSqrt3 = std::sqrt(3.0);
+
+struct Point {
+    double x, y;
+};
+
+// Disc centres of a hexagonal lattice of spacing d rotated by `degrees`, inside the rectangle
+// [x0, x0 + w] x [y0, y0 + h] with every disc wholly inside (centres at least d/2 from the sides).
+std::vector<Point> fillRectangle(double x0, double y0, double w, double h, double d, double degrees) {
+    const double phi = degrees * kPi / 180.0;
+    const double a1x = d * std::cos(phi), a1y = d * std::sin(phi);
+    const double a2x = d * std::cos(phi + kPi / 3), a2y = d * std::sin(phi + kPi / 3);
+    const double ox = x0 + 0.5 * d, oy = y0 + 0.5 * d;
+    const double tol = 1e-9 * d;
+    const auto m = static_cast<int>(std::ceil(2.0 * std::hypot(w, h) / d)) + 2;
+    std::vector<Point> pts;
+    for (int k = -m; k <= m; ++k) {
+        for (int i = -m; i <= m; ++i) {
+            const double x = ox + i * a1x + k * a2x, y = oy + i * a1y + k * a2y;
+            if (x < x0 + 0.5 * d - tol || x > x0 + w - 0.5 * d + tol) continue;
+            if (y < y0 + 0.5 * d - tol || y > y0 + h - 0.5 * d + tol) continue;
+            pts.push_back({x, y});
+        }
+    }
+    std::sort(pts.begin(), pts.end(), [](const Point& p, const Point& q) {
+        return p.y < q.y || (p.y == q.y && p.x < q.x);
+    });
+    return pts;
+}
+
+// A lattice periodic along x with period w' <= w: orientation 0 (rows along x, w' = n d) or 30
+// (columns along y, w' = 2n (sqrt3/2) d). Returns the period used.
+double fillPeriodic(std::vector<Point>& pts, double w, double h, double d, double degrees) {
+    pts.clear();
+    if (std::abs(degrees) < 1e-9) {
+        const int nx = std::max(2, static_cast<int>(std::floor(w / d + 1e-9)));
+        const int ny = std::max(2, static_cast<int>(std::floor((h - d) / (0.5 * kSqrt3 * d) + 1e-9)) + 1);
+        for (int k = 0; k < ny; ++k)
+            for (int i = 0; i < nx; ++i)
+                pts.push_back({(i + 0.5 + 0.5 * (k % 2)) * d, 0.5 * d + k * 0.5 * kSqrt3 * d});
+        return nx * d;
+    }
+    const double dxCol = 0.5 * kSqrt3 * d;
+    int nc = static_cast<int>(std::floor(w / dxCol + 1e-9));
+    nc = std::max(2, nc - nc % 2);
+    const int ny = std::max(2, static_cast<int>(std::floor((h - 1.5 * d) / d + 1e-9)) + 1);
+    for (int k = 0; k < ny; ++k)
+        for (int c = 0; c < nc; ++c)
+            pts.push_back({(c + 0.5) * dxCol, 0.5 * d + k * d + 0.5 * d * (c % 2)});
+    std::sort(pts.begin(), pts.end(), [](const Point& p, const Point& q) {
+        return p.y < q.y || (p.y == q.y && p.x < q.x);
+    });
+    return nc * dxCol;
+}
+
+// Appends a body's automata and its linked lattice pairs (neighbours at distance d).
+struct BodyRange {
+    std::size_t first, count;
+};
+
+BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t material,
+                  std::uint16_t body, double d, double period) {
+    Automata& a = sim.automata;
+    const std::size_t first = a.size();
+    const std::size_t n = first + pts.size();
+    // Grow every per-automaton array, keeping what is there.
+    auto grow = [n](auto& v, auto value) { v.resize(n, value); };
+    for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
+                    &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
+                    &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
+                    &a.epsP})
+        grow(*v, 0.0);
+    grow(a.returnFactor, 1.0);
+    grow(a.xi, 1.0);
+    grow(a.material, std::uint16_t{0});
+    grow(a.body, std::uint16_t{0});
+    grow(a.boundary, Boundary::Free);
+    for (auto* v : {&a.edge, &a.cappedOnce, &a.linked0, &a.broken}) grow(*v, std::uint8_t{0});
+
+    const MaterialModel& mat = sim.materials[material];
+    const double volume = 0.5 * kSqrt3 * d * d; // Voronoi hexagon x 1 m
+    for (std::size_t c = 0; c < pts.size(); ++c) {
+        const std::size_t k = first + c;
+        a.x[k] = a.x0[k] = pts[c].x;
+        a.y[k] = a.y0[k] = pts[c].y;
+        a.volume0[k] = volume;
+        a.mass[k] = mat.density * volume;
+        a.invMassX[k] = a.invMassY[k] = 1.0 / a.mass[k];
+        a.invInertia[k] = 8.0 / (a.mass[k] * d * d);
+        a.material[k] = material;
+        a.body[k] = body;
+    }
+
+    // Neighbours at distance d by a cell grid of cell size >= d; along a periodic x the cells
+    // divide the period exactly and wrap (with fewer than 3 of them, every pair is checked).
+    Pairs& p = sim.pairs;
+    const double tol = 1e-6 * d;
+    auto tryPair = [&](std::size_t c, std::size_t o) {
+        double dx = pts[o].x - pts[c].x;
+        if (period > 0) dx -= period * std::nearbyint(dx / period);
+        const double dy = pts[o].y - pts[c].y;
+        if (std::abs(std::hypot(dx, dy) - d) > tol) return;
+        p.i.push_back(static_cast<std::int32_t>(first + c));
+        p.j.push_back(static_cast<std::int32_t>(first + o));
+    };
+    double xmin = 1e300, ymin = 1e300;
+    for (const Point& q : pts) {
+        xmin = std::min(xmin, q.x);
+        ymin = std::min(ymin, q.y);
+    }
+    const std::int64_t ncx = period > 0 ? static_cast<std::int64_t>(std::floor(period / d)) : 0;
+    if (period > 0 && ncx < 3) {
+        for (std::size_t c = 0; c < pts.size(); ++c)
+            for (std::size_t o = c + 1; o < pts.size(); ++o) tryPair(c, o);
+        return {first, pts.size()};
+    }
+    const double cellW = period > 0 ? period / static_cast<double>(ncx) : d;
+    auto cellX = [&](double x) {
+        auto cx = static_cast<std::int64_t>(std::floor((x - xmin) / cellW));
+        return period > 0 ? ((cx % ncx) + ncx) % ncx : cx;
+    };
+    auto cellY = [&](double y) { return static_cast<std::int64_t>(std::floor((y - ymin) / d)); };
+    std::unordered_map<std::int64_t, std::vector<std::int32_t>> grid;
+    auto cellKey = [](std::int64_t cx, std::int64_t cy) { return cx * 1000003LL + cy; };
+    for (std::size_t c = 0; c < pts.size(); ++c)
+        grid[cellKey(cellX(pts[c].x), cellY(pts[c].y))].push_back(static_cast<std::int32_t>(c));
+    for (std::size_t c = 0; c < pts.size(); ++c) {
+        const std::int64_t cx = cellX(pts[c].x), cy = cellY(pts[c].y);
+        for (std::int64_t oy = -1; oy <= 1; ++oy) {
+            for (std::int64_t ox = -1; ox <= 1; ++ox) {
+                std::int64_t ux = cx + ox;
+                if (period > 0) ux = ((ux % ncx) + ncx) % ncx;
+                const auto it = grid.find(cellKey(ux, cy + oy));
+                if (it == grid.end()) continue;
+                for (const std::int32_t o : it->second)
+                    if (o > static_cast<std::int32_t>(c)) tryPair(c, static_cast<std::size_t>(o));
+            }
+        }
+    }
+    return {first, pts.size()};
+}
+
+// Sizes every per-pair array to the number of pairs and sets the lattice geometry.
+void finishPairs(Simulation& sim, double d) {
+    Pairs& p = sim.pairs;
+    const std::size_t n = p.i.size();
+    for (auto* v : {&p.r0, &p.area, &p.r, &p.eps, &p.epsRate, &p.sigma, &p.sigmaVisc, &p.nx, &p.ny,
+                    &p.q0i, &p.q0j, &p.qi, &p.qj, &p.dEpsI, &p.dEpsJ, &p.dGamI, &p.dGamJ, &p.sI,
+                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate})
+        v->assign(n, 0.0);
+    p.state.assign(n, PairState::Linked);
+    p.active.assign(n, 1);
+    for (std::size_t k = 0; k < n; ++k) {
+        p.r0[k] = d;
+        p.area[k] = d / kSqrt3;
+        p.q0i[k] = p.q0j[k] = 0.5 * d;
+    }
+    sim.setLatticePairCount(n);
+}
+
+std::uint16_t materialIndex(const SceneDesc& scene, Simulation& sim, const std::string& key) {
+    for (std::size_t k = 0; k < sim.materials.size(); ++k)
+        if (sim.materials[k].name == key) return static_cast<std::uint16_t>(k);
+    sim.materials.push_back(makeMaterialModel(scene.material(key), scene.solver));
+    sim.materials.back().name = key;
+    return static_cast<std::uint16_t>(sim.materials.size() - 1);
+}
+
+// PHYSICS.md 4.3: one multiplier per automaton of a scattered material, drawn in automaton order
+// from one seeded generator (the same seed gives the same multipliers).
+void drawScatter(const SceneDesc& scene, Simulation& sim) {
+    std::mt19937_64 rng(scene.solver.seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    Automata& a = sim.automata;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const MaterialDesc& m = scene.material(sim.materials[a.material[k]].name);
+        const double w = m.scatterWidth;
+        switch (m.scatter) {
+        case MaterialDesc::Scatter::None: a.xi[k] = 1.0; break;
+        case MaterialDesc::Scatter::Uniform: a.xi[k] = 1.0 - w + 2.0 * w * uniform(rng); break;
+        case MaterialDesc::Scatter::Normal: {
+            // Truncated at 3 sigma (and at 0.05) by redrawing.
+            std::normal_distribution<double> normal(1.0, w);
+            double x;
+            do x = normal(rng);
+            while (x < std::max(0.05, 1.0 - 3.0 * w) || x > 1.0 + 3.0 * w);
+            a.xi[k] = x;
+            break;
+        }
+        case MaterialDesc::Scatter::Weibull: {
+            // Modulus w, scaled to mean 1: xi = (-ln U)^(1/m) / Gamma(1 + 1/m).
+            const double u = std::max(1e-300, 1.0 - uniform(rng));
+            a.xi[k] = std::pow(-std::log(u), 1.0 / w) / std::tgamma(1.0 + 1.0 / w);
+            break;
+        }
+        }
+    }
+}
+
+void setConfig(const SceneDesc& scene, Simulation& sim) {
+    sim.config.oneDimensional = false;
+    sim.config.manyBody = scene.solver.manyBody;
+    sim.config.friction = scene.solver.friction;
+    sim.config.contactSkin = scene.solver.contactSkin;
+}
+
+bool anyFracture(const Simulation& sim) {
+    for (const auto& m : sim.materials)
+        if (m.tensileStrength > 0 || m.failureStrain > 0 || m.compressiveStrength > 0) return true;
+    return false;
+}
+
+// The 2D stage list (PHYSICS.md 5), with the optional stages only where the scene needs them.
+void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fracture) {
+    sim.stages.clear();
+    sim.stages.push_back({"half_kick_drift", &Simulation::stageHalfKickDrift2D});
+    if (contacts) sim.stages.push_back({"contact_search", &Simulation::stageContactSearch});
+    sim.stages.push_back({"pair_kinematics", &Simulation::stagePairKinematics2D});
+    sim.stages.push_back({"automaton_volume", &Simulation::stageAutomatonVolume});
+    sim.stages.push_back({"pair_trial_stress", &Simulation::stagePairTrialStress});
+    if (plasticity) sim.stages.push_back({"plasticity", &Simulation::stagePlasticity});
+    if (fracture) sim.stages.push_back({"fracture", &Simulation::stageFracture});
+    sim.stages.push_back({"pair_forces", &Simulation::stagePairForces2D});
+    sim.stages.push_back({"half_kick_boundaries", &Simulation::stageHalfKickBoundaries2D});
+}
+
+} // namespace
+
+void buildCompression(const SceneDesc& scene, Simulation& sim) {
+    const CompressionDesc& c = scene.compression;
+    const double d = scene.solver.automatonSize;
+    setConfig(scene, sim);
+    sim.materials.clear();
+    const std::uint16_t mat = materialIndex(scene, sim, c.material);
+    std::vector<Point> pts;
+    double period = 0.0;
+    if (c.sides == CompressionDesc::Sides::Periodic) {
+        period = fillPeriodic(pts, c.width, c.height, d, c.orientation);
+        sim.config.periodicWidth = period;
+    } else {
+        pts = fillRectangle(0.0, 0.0, c.width, c.height, d, c.orientation);
+    }
+    if (pts.size() < 4) throw std::invalid_argument("compression: the specimen holds fewer than 4 automata");
+    addBody(sim, pts, mat, 0, d, period);
+    finishPairs(sim, d);
+    sim.bodyNames = {"specimen"};
+
+    Automata& a = sim.automata;
+    double ymin = 1e300, ymax = -1e300, xmin = 1e300, xmax = -1e300;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        ymin = std::min(ymin, a.y[k]);
+        ymax = std::max(ymax, a.y[k]);
+        xmin = std::min(xmin, a.x[k]);
+        xmax = std::max(xmax, a.x[k]);
+    }
+    const double layer = 0.55 * d; // one row at 0 degrees, the zigzag row at 30
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a.y[k] < ymin + layer) {
+            a.boundary[k] = Boundary::Fixed;
+        } else if (a.y[k] > ymax - layer) {
+            a.boundary[k] = Boundary::Driven;
+            if (c.loading == CompressionDesc::Loading::Normal) a.vy[k] = -c.velocity;
+            else a.vx[k] = c.velocity;
+        }
+        if (a.boundary[k] != Boundary::Free) {
+            a.invMassX[k] = a.invMassY[k] = a.invInertia[k] = 0.0;
+        } else if (period == 0.0 && (a.x[k] < xmin + layer || a.x[k] > xmax - layer)) {
+            a.invMassX[k] = 0.0; // constrained side: V_x = 0
+        }
+    }
+    drawScatter(scene, sim);
+    const bool plastic = scene.solver.plasticity;
+    composeStages(sim, false, plastic, scene.solver.fracture && anyFracture(sim));
+}
+
+void buildPenetration(const SceneDesc& scene, Simulation& sim) {
+    const PenetrationDesc& pen = scene.penetration;
+    const double d = scene.solver.automatonSize;
+    setConfig(scene, sim);
+    sim.materials.clear();
+    sim.bodyNames.clear();
+    sim.config.edgeDamping = pen.edges.coefficient;
+
+    double top = 0.0;
+    std::uint16_t body = 0;
+    for (std::size_t p = 0; p < pen.plates.size(); ++p) {
+        const PlateDesc& plate = pen.plates[p];
+        if (p > 0) top -= plate.gap;
+        const std::uint16_t mat = materialIndex(scene, sim, plate.material);
+        const auto pts = fillRectangle(-0.5 * plate.width, top - plate.thickness, plate.width,
+                                       plate.thickness, d, plate.orientation);
+        if (pts.empty()) throw std::invalid_argument("penetration.plates: a plate holds no automata");
+        const BodyRange range = addBody(sim, pts, mat, body++, d, 0.0);
+        sim.bodyNames.push_back("plate " + std::to_string(p + 1));
+        // Lateral edges: the outermost `layers` columns on both sides.
+        if (pen.edges.kind != EdgeDesc::Kind::Free) {
+            Automata& a = sim.automata;
+            double xmin = 1e300, xmax = -1e300;
+            for (std::size_t k = range.first; k < range.first + range.count; ++k) {
+                xmin = std::min(xmin, a.x[k]);
+                xmax = std::max(xmax, a.x[k]);
+            }
+            const double band = (pen.edges.layers - 0.5) * d + 1e-9 * d;
+            const std::uint8_t flag =
+                pen.edges.kind == EdgeDesc::Kind::Damped ? kEdgeDamped : kEdgeAbsorbing;
+            for (std::size_t k = range.first; k < range.first + range.count; ++k)
+                if (a.x[k] <= xmin + band || a.x[k] >= xmax - band) a.edge[k] |= flag;
+        }
+        top -= plate.thickness;
+    }
+
+    // The rod in its own frame (lateral u, axial v from the nose), rotated by the obliquity and
+    // placed with its lowest disc at least max(standoff, 0.1 d) above the first plate.
+    const RodDesc& rod = pen.rod;
+    auto pts = fillRectangle(-0.5 * rod.width, 0.0, rod.width, rod.length, d, rod.orientation);
+    const double alpha = rod.obliquity * kPi / 180.0;
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    double lowest = 1e300;
+    for (Point& q : pts) {
+        const Point r{q.x * ca - q.y * sa, q.x * sa + q.y * ca};
+        q = r;
+        lowest = std::min(lowest, q.y);
+    }
+    const double lift = std::max(rod.standoff, 0.1 * d) - (lowest - 0.5 * d);
+    for (Point& q : pts) q.y += lift;
+    const std::uint16_t rodMat = materialIndex(scene, sim, rod.material);
+    const BodyRange range = addBody(sim, pts, rodMat, body, d, 0.0);
+    sim.bodyNames.push_back("rod");
+    Automata& a = sim.automata;
+    for (std::size_t k = range.first; k < range.first + range.count; ++k) {
+        a.vx[k] = rod.velocity * sa;
+        a.vy[k] = -rod.velocity * ca;
+    }
+    finishPairs(sim, d);
+    drawScatter(scene, sim);
+    composeStages(sim, true, scene.solver.plasticity, scene.solver.fracture && anyFracture(sim));
+}
+
+} // namespace mca::detail

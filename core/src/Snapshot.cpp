@@ -1,0 +1,209 @@
+// Snapshot: field metadata, the copy of a Simulation into a Snapshot, and the run's time series.
+//
+// Where each field comes from today (the 1D chain is the only scene type):
+//   Body               0 for every automaton (a chain is one body);
+//   Material           Automata::material;
+//   Velocity*          Automata::vx, vy;
+//   Pressure           minus the mean of the central stress sigma of the pairs the automaton is in
+//                      (for the chain: of the cells on either side of it);
+//   VonMises, PlasticStrain, Damage: not in the state yet, zeros, flagged not available.
+// A new per-automaton array in the solver state plugs in here, in fillField, and nowhere else.
+#include "mca/Snapshot.hpp"
+
+#include "mca/ChainProbe.hpp"
+#include "mca/SceneDesc.hpp"
+#include "mca/Simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mca {
+
+namespace {
+
+constexpr std::array<FieldInfo, kFieldCount> kFieldInfo{{
+    {"body", "Body", "", true},
+    {"material", "Material", "", true},
+    {"velocity_magnitude", "Velocity magnitude", "m/s", false},
+    {"velocity_x", "Velocity x", "m/s", false},
+    {"velocity_y", "Velocity y", "m/s", false},
+    {"pressure", "Pressure", "Pa", false},
+    {"von_mises", "von Mises stress", "Pa", false},
+    {"plastic_strain", "Plastic strain", "", false},
+    {"damage", "Damage", "", false},
+}};
+
+template <typename Src>
+void copyAsFloat(const std::vector<Src>& src, std::vector<float>& dst) {
+    dst.resize(src.size());
+    std::transform(src.begin(), src.end(), dst.begin(),
+                   [](Src v) { return static_cast<float>(v); });
+}
+
+// Pressure from the pairs: p_k = -(1/n_k) sum over the n_k pairs containing k of sigma (Pa,
+// positive in compression). An automaton in no pair has p = 0.
+void pairPressure(const Simulation& sim, std::vector<float>& out) {
+    const std::size_t n = sim.automata.size();
+    // Scratch kept between calls on the solver thread: no allocation once the size is stable.
+    thread_local std::vector<double> sum;
+    thread_local std::vector<std::int32_t> count;
+    sum.assign(n, 0.0);
+    count.assign(n, 0);
+    const Pairs& p = sim.pairs;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        sum[static_cast<std::size_t>(p.i[k])] += p.sigma[k];
+        sum[static_cast<std::size_t>(p.j[k])] += p.sigma[k];
+        ++count[static_cast<std::size_t>(p.i[k])];
+        ++count[static_cast<std::size_t>(p.j[k])];
+    }
+    out.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        out[k] = count[k] ? static_cast<float>(-sum[k] / count[k]) : 0.0f;
+}
+
+// Fills one field; returns whether the scene really has it (else the values are zeros).
+bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
+    const Automata& a = sim.automata;
+    const std::size_t n = a.size();
+    switch (f) {
+    case Field::Body:
+        out.assign(n, 0.0f); // every scene so far is one body
+        return true;
+    case Field::Material:
+        copyAsFloat(a.material, out);
+        return true;
+    case Field::VelocityMagnitude:
+        out.resize(n);
+        for (std::size_t k = 0; k < n; ++k)
+            out[k] = static_cast<float>(std::hypot(a.vx[k], a.vy[k]));
+        return true;
+    case Field::VelocityX:
+        copyAsFloat(a.vx, out);
+        return true;
+    case Field::VelocityY:
+        copyAsFloat(a.vy, out);
+        return true;
+    case Field::Pressure:
+        pairPressure(sim, out);
+        return sim.pairs.size() > 0;
+    case Field::VonMises:
+    case Field::PlasticStrain:
+    case Field::Damage:
+    case Field::Count:
+        break;
+    }
+    out.assign(n, 0.0f);
+    return false;
+}
+
+} // namespace
+
+const FieldInfo& fieldInfo(Field f) {
+    return kFieldInfo[std::min(static_cast<std::size_t>(f), kFieldCount - 1)];
+}
+
+std::optional<Field> fieldFromName(std::string_view name) {
+    for (std::size_t k = 0; k < kFieldCount; ++k)
+        if (name == kFieldInfo[k].name) return static_cast<Field>(k);
+    return std::nullopt;
+}
+
+std::string fieldNameList() {
+    std::string s;
+    for (const FieldInfo& info : kFieldInfo) s += (s.empty() ? "" : ", ") + std::string(info.name);
+    return s;
+}
+
+const char* toString(RunState s) {
+    switch (s) {
+    case RunState::Starting: return "starting";
+    case RunState::Running: return "running";
+    case RunState::Paused: return "paused";
+    case RunState::Finished: return "finished";
+    case RunState::Stopped: return "stopped";
+    case RunState::Unstable: return "unstable";
+    case RunState::Failed: return "failed";
+    }
+    return "unknown";
+}
+
+void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask) {
+    out.time = sim.time();
+    out.step = sim.steps();
+    out.dt = sim.dt();
+    const Automata& a = sim.automata;
+    copyAsFloat(a.x, out.x);
+    copyAsFloat(a.y, out.y);
+    // Every automaton has the scene's size d today; a per-automaton size would be read here.
+    out.radius.assign(a.size(), static_cast<float>(0.5 * sim.config.referenceSize));
+    for (std::size_t k = 0; k < kFieldCount; ++k) {
+        const auto f = static_cast<Field>(k);
+        if (mask.has(f)) {
+            out.available[k] = fillField(sim, f, out.fields[k]);
+        } else {
+            out.fields[k].clear(); // keeps the capacity for when the field is selected again
+            out.available[k] = false;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+SeriesSampler::SeriesSampler(const SceneDesc& scene) {
+    columns_ = {"time_s", "step", "dt_s"};
+    chain_ = scene.type == SceneType::Chain;
+    if (chain_) {
+        chainLength0_ = static_cast<double>(scene.chain.automata - 1) * scene.solver.automatonSize;
+        columns_.insert(columns_.end(),
+                        {"driven_end_compressive_stress_Pa", "deformation", "chain_length_m"});
+    }
+    columns_.insert(columns_.end(),
+                    {"kinetic_energy_J", "elastic_energy_J", "viscous_dissipation_J",
+                     "boundary_work_J", "energy_balance_error", "capped_automata"});
+}
+
+void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) const {
+    values.push_back(sim.time());
+    values.push_back(static_cast<double>(sim.steps()));
+    values.push_back(sim.dt());
+    if (chain_) {
+        const double length = sim.automata.x.back() - sim.automata.x.front();
+        values.push_back(ChainProbe::drivenEndStress(sim));
+        values.push_back((chainLength0_ - length) / chainLength0_);
+        values.push_back(length);
+    }
+    const EnergyBalance e = sim.energy();
+    values.push_back(e.kinetic);
+    values.push_back(e.elastic);
+    values.push_back(e.viscous);
+    values.push_back(e.boundaryWork);
+    values.push_back(e.relativeError());
+    values.push_back(static_cast<double>(sim.cappedAutomata()));
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::size_t SeriesHistory::append(const SeriesBlock& block) {
+    if (block.columns.empty()) return 0;
+    if (columns.empty()) columns = block.columns;
+    const std::size_t rows = block.rowCount();
+    const std::int64_t end = block.firstRow + static_cast<std::int64_t>(rows);
+    // A gap (block.firstRow > nextRow) cannot happen with the runner's protocol; if it did, the
+    // rows are kept anyway rather than lost, and the row numbering resumes from the block.
+    const std::int64_t from = std::max(nextRow, block.firstRow);
+    if (from >= end) return 0;
+    const std::size_t skip = static_cast<std::size_t>(from - block.firstRow);
+    const std::size_t width = columns.size();
+    values.insert(values.end(), block.values.begin() + static_cast<std::ptrdiff_t>(skip * width),
+                  block.values.end());
+    nextRow = end;
+    return rows - skip;
+}
+
+int SeriesHistory::column(std::string_view name) const {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+        if (columns[k] == name) return static_cast<int>(k);
+    return -1;
+}
+
+} // namespace mca

@@ -1,0 +1,364 @@
+// tst_Lattice2D: the 2D hexagonal MCA against its identities and closed forms (PHYSICS.md 6.3-6.6,
+// VALIDATION.md 4): lattice identities, the affine patch, plane-strain Poisson ratio with and
+// without the many-body term, precursor and shear wave speeds along two lattice orientations, the
+// HEL and the two-wave structure, and a bar that breaks where the fracture criterion says.
+#include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <QtTest>
+
+#include <cmath>
+
+using namespace mca;
+
+namespace {
+
+constexpr double kD = 0.5e-3;
+
+SceneDesc specimen(double width, double height, double velocity, double orientation,
+                   CompressionDesc::Loading loading = CompressionDesc::Loading::Normal) {
+    SceneDesc s;
+    s.name = "test-specimen";
+    s.type = SceneType::Compression;
+    s.materials["steel-4340"] = materialPresets().at("steel-4340");
+    s.compression.width = width;
+    s.compression.height = height;
+    s.compression.material = "steel-4340";
+    s.compression.velocity = velocity;
+    s.compression.loading = loading;
+    s.compression.orientation = orientation;
+    s.solver.automatonSize = kD;
+    s.solver.endTime = 1.0;
+    s.solver.plasticity = false;
+    s.solver.fracture = false;
+    return s;
+}
+
+struct Moduli {
+    double K, G, lambda, rho;
+};
+
+Moduli moduli(const MaterialDesc& m) {
+    const double K = m.bulkModulus(), G = m.shearModulus;
+    return {K, G, K - 2.0 * G / 3.0, m.density};
+}
+
+bool interior(const Simulation& sim, std::size_t k) {
+    return sim.automata.linked0[k] == 6 && sim.automata.boundary[k] == Boundary::Free;
+}
+
+// Puts the specimen into the affine state x = (I + e) x0 in one drift and runs the stages of one
+// step up to the homogenised stress (no forces were acting before: a pure kinematic check).
+void applyAffine(Simulation& sim, double exx, double eyy, double exy) {
+    auto& a = sim.automata;
+    const double dt = sim.dt();
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        a.vx[k] = (exx * a.x0[k] + exy * a.y0[k]) / dt;
+        a.vy[k] = (exy * a.x0[k] + eyy * a.y0[k]) / dt;
+    }
+    sim.config.periodicWidth = 0.0; // affine fields are not periodic; interior automata only
+    sim.stageHalfKickDrift2D();
+    sim.stagePairKinematics2D();
+    sim.stageAutomatonVolume();
+    sim.stagePairTrialStress();
+    sim.homogeniseStress();
+}
+
+// First time each automaton's velocity component reaches `level` (linear interpolation), or NaN.
+struct Arrivals {
+    std::vector<double> t;
+    std::vector<double> prev;
+};
+
+// Least-squares slope of y against t over automata with y in [y0, y1].
+double frontSpeed(const Simulation& sim, const Arrivals& arr, double ya, double yb) {
+    double st = 0, sy = 0, stt = 0, sty = 0, n = 0;
+    for (std::size_t k = 0; k < arr.t.size(); ++k) {
+        const double y = sim.automata.y0[k];
+        if (y < ya || y > yb || !std::isfinite(arr.t[k])) continue;
+        st += arr.t[k];
+        sy += y;
+        stt += arr.t[k] * arr.t[k];
+        sty += arr.t[k] * y;
+        n += 1;
+    }
+    return -(n * sty - st * sy) / (n * stt - st * st); // the front runs towards -y
+}
+
+// Runs until `tEnd`, recording when |v . dir| first reaches `level` at each automaton.
+Arrivals runArrivals(Simulation& sim, double tEnd, double level, bool alongX) {
+    Arrivals arr{std::vector<double>(sim.automata.size(), NAN),
+                 std::vector<double>(sim.automata.size(), 0.0)};
+    double tPrev = sim.time();
+    while (sim.time() < tEnd && !sim.stopped()) {
+        sim.step();
+        const auto& v = alongX ? sim.automata.vx : sim.automata.vy;
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            const double x = std::abs(v[k]);
+            if (std::isnan(arr.t[k]) && x >= level) {
+                const double f = x > arr.prev[k] ? (level - arr.prev[k]) / (x - arr.prev[k]) : 1.0;
+                arr.t[k] = tPrev + std::clamp(f, 0.0, 1.0) * (sim.time() - tPrev);
+            }
+            arr.prev[k] = x;
+        }
+        tPrev = sim.time();
+    }
+    return arr;
+}
+
+} // namespace
+
+class tst_Lattice2D : public QObject {
+    Q_OBJECT
+
+private slots:
+    void latticeIdentities_data();
+    void latticeIdentities();
+    void affinePatchIsHooke_data();
+    void affinePatchIsHooke();
+    void poissonRatioWithAndWithoutManyBody();
+    void elasticWaveSpeeds_data();
+    void elasticWaveSpeeds();
+    void helAndTwoWaves();
+    void barBreaksAtTheCriterion();
+};
+
+void tst_Lattice2D::latticeIdentities_data() {
+    QTest::addColumn<double>("orientation");
+    QTest::newRow("0 deg") << 0.0;
+    QTest::newRow("30 deg") << 30.0;
+    QTest::newRow("17 deg (rotated lattice, constrained)") << 17.0;
+}
+
+// PHYSICS.md 6.5: for an interior automaton sum_j S q0 n(x)n = Omega0 I and sum_j S q0 = 2 Omega0.
+void tst_Lattice2D::latticeIdentities() {
+    QFETCH(double, orientation);
+    SceneDesc s = specimen(6e-3, 6e-3, 0.0, orientation);
+    if (orientation != 0.0 && orientation != 30.0) s.compression.sides = CompressionDesc::Sides::Constrained;
+    const auto sim = buildSimulation(s);
+    const auto& a = sim->automata;
+    const auto& p = sim->pairs;
+    std::vector<double> xx(a.size()), yy(a.size()), xy(a.size()), sum(a.size());
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        for (const std::int32_t id : {p.i[k], p.j[k]}) {
+            const double w = p.area[k] * 0.5 * kD;
+            xx[id] += w * p.nx[k] * p.nx[k];
+            yy[id] += w * p.ny[k] * p.ny[k];
+            xy[id] += w * p.nx[k] * p.ny[k];
+            sum[id] += w;
+        }
+    }
+    int checked = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!interior(*sim, k)) continue;
+        ++checked;
+        const double om = a.volume0[k];
+        QVERIFY(std::abs(xx[k] / om - 1.0) < 1e-12 && std::abs(yy[k] / om - 1.0) < 1e-12);
+        QVERIFY(std::abs(xy[k] / om) < 1e-12);
+        QVERIFY(std::abs(sum[k] / om - 2.0) < 1e-12);
+        QVERIFY(std::abs(a.mass[k] / (a.volume0[k] * 7810.0) - 1.0) < 1e-12);
+    }
+    QVERIFY(checked > 20);
+}
+
+void tst_Lattice2D::affinePatchIsHooke_data() {
+    QTest::addColumn<double>("exx");
+    QTest::addColumn<double>("eyy");
+    QTest::addColumn<double>("exy");
+    QTest::newRow("uniaxial x") << 1e-5 << 0.0 << 0.0;
+    QTest::newRow("pure shear") << 0.0 << 0.0 << 1e-5;
+    QTest::newRow("arbitrary") << 1.3e-5 << -0.7e-5 << 0.4e-5;
+    QTest::newRow("hydrostatic") << -1e-5 << -1e-5 << 0.0;
+}
+
+// PHYSICS.md 6.6: for an affine strain e the homogenised stress of an interior automaton is
+// sigma = 2G e + lambda tr(e) I in plane, sigma_zz = lambda tr(e), and sigma_m = K eps_v with
+// eps_v = tr(e): the split, the many-body term and the stress assembly together.
+void tst_Lattice2D::affinePatchIsHooke() {
+    QFETCH(double, exx);
+    QFETCH(double, eyy);
+    QFETCH(double, exy);
+    SceneDesc s = specimen(8e-3, 8e-3, 0.0, 0.0);
+    s.compression.sides = CompressionDesc::Sides::Constrained;
+    s.solver.response = ResponseLaw::Linear;
+    s.solver.viscosity = {0.0, 0.0, 0.0};
+    auto sim = buildSimulation(s);
+    applyAffine(*sim, exx, eyy, exy);
+    const Moduli m = moduli(s.materials.at("steel-4340"));
+    const double tr = exx + eyy;
+    const double scale = 2 * m.G * 1e-5 + m.lambda * 1e-5;
+    int checked = 0;
+    for (std::size_t k = 0; k < sim->automata.size(); ++k) {
+        if (!interior(*sim, k)) continue;
+        const auto& a = sim->automata;
+        // Second-order terms of the finite (1e-5) strain are ~1e-5 of the stress.
+        QVERIFY(std::abs(a.epsV[k] - tr) < 1e-9);
+        const double sxx = a.sigmaM[k] + a.dxx[k], syy = a.sigmaM[k] + a.dyy[k];
+        const double szz = a.sigmaM[k] - (a.dxx[k] + a.dyy[k]);
+        QVERIFY2(std::abs(sxx - (2 * m.G * exx + m.lambda * tr)) < 1e-4 * scale,
+                 qPrintable(QString("sxx %1 expected %2").arg(sxx).arg(2 * m.G * exx + m.lambda * tr)));
+        QVERIFY(std::abs(syy - (2 * m.G * eyy + m.lambda * tr)) < 1e-4 * scale);
+        QVERIFY2(std::abs(a.dxy[k] - 2 * m.G * exy) < 1e-4 * scale,
+                 qPrintable(QString("sxy %1 expected %2").arg(a.dxy[k]).arg(2 * m.G * exy)));
+        QVERIFY(std::abs(szz - m.lambda * tr) < 1e-4 * scale);
+        QVERIFY(std::abs(a.sigmaM[k] - m.K * tr) < 1e-4 * scale);
+        ++checked;
+    }
+    QVERIFY(checked > 50);
+}
+
+// PHYSICS.md 6.5: the pair springs alone (many-body term off) give plane-strain nu = 0; with the
+// term on, nu is the input nu = (3K - 2G)/(2(3K + G)) within 1 %. Measured from the stresses of a
+// uniaxial strain e_xx: sigma_yy / sigma_xx = nu / (1 - nu).
+void tst_Lattice2D::poissonRatioWithAndWithoutManyBody() {
+    for (const bool manyBody : {false, true}) {
+        SceneDesc s = specimen(8e-3, 8e-3, 0.0, 0.0);
+        s.compression.sides = CompressionDesc::Sides::Constrained;
+        s.solver.response = ResponseLaw::Linear;
+        s.solver.viscosity = {0.0, 0.0, 0.0};
+        s.solver.manyBody = manyBody;
+        auto sim = buildSimulation(s);
+        applyAffine(*sim, 1e-5, 0.0, 0.0);
+        double ratio = 0.0;
+        int n = 0;
+        for (std::size_t k = 0; k < sim->automata.size(); ++k) {
+            if (!interior(*sim, k)) continue;
+            const auto& a = sim->automata;
+            const double sm = manyBody ? a.sigmaM[k] : 0.0;
+            ratio += (sm + a.dyy[k]) / (sm + a.dxx[k]);
+            ++n;
+        }
+        ratio /= n;
+        const double nu = ratio / (1.0 + ratio);
+        const Moduli m = moduli(s.materials.at("steel-4340"));
+        const double input = (3 * m.K - 2 * m.G) / (2 * (3 * m.K + m.G));
+        if (!manyBody) QVERIFY2(std::abs(nu) < 1e-6, qPrintable(QString::number(nu)));
+        else QVERIFY2(std::abs(nu / input - 1.0) < 0.01, qPrintable(QString("nu %1, input %2").arg(nu).arg(input)));
+    }
+}
+
+void tst_Lattice2D::elasticWaveSpeeds_data() {
+    QTest::addColumn<double>("orientation");
+    QTest::addColumn<bool>("shear");
+    QTest::newRow("c_L, 0 deg") << 0.0 << false;
+    QTest::newRow("c_L, 30 deg") << 30.0 << false;
+    QTest::newRow("c_s, 0 deg") << 0.0 << true;
+    QTest::newRow("c_s, 30 deg") << 30.0 << true;
+}
+
+// VALIDATION.md 4: precursor speed c_L = sqrt((K + 4G/3)/rho0) and shear speed c_s = sqrt(G/rho0)
+// from arrival times (|v| reaching u/2) along a periodic strip, within 2 %, for both lattice
+// orientations.
+void tst_Lattice2D::elasticWaveSpeeds() {
+    QFETCH(double, orientation);
+    QFETCH(bool, shear);
+    const double u = 10.0, height = 40e-3;
+    SceneDesc s = specimen(3e-3, height, u, orientation,
+                           shear ? CompressionDesc::Loading::Shear : CompressionDesc::Loading::Normal);
+    if (qEnvironmentVariableIsSet("ZETA")) s.solver.viscosity.shear = qEnvironmentVariable("ZETA").toDouble();
+    auto sim = buildSimulation(s);
+    const Moduli m = moduli(s.materials.at("steel-4340"));
+    const double expected = shear ? std::sqrt(m.G / m.rho)
+                                  : std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
+    const double tEnd = 0.8 * height / expected;
+    const Arrivals arr = runArrivals(*sim, tEnd, 0.5 * u, shear);
+    QVERIFY2(!sim->stopped(), sim->stopped() ? sim->instability()->message().c_str() : "");
+    qInfo("steps %lld, dt %g, speeds over [0.45,0.65] %g, [0.65,0.85] %g", (long long)sim->steps(), sim->dt(),
+          frontSpeed(*sim, arr, 0.45 * height, 0.65 * height), frontSpeed(*sim, arr, 0.65 * height, 0.85 * height));
+    const double speed = frontSpeed(*sim, arr, 0.45 * height, 0.85 * height);
+    QVERIFY2(std::abs(speed / expected - 1.0) < 0.02,
+             qPrintable(QString("measured %1 m/s, expected %2 m/s").arg(speed).arg(expected)));
+}
+
+// VALIDATION.md 4: 4340 with Y = 0.792 GPa: the precursor carries sigma_yy = HEL =
+// Y (K + 4G/3)/(2G) = 1.34 GPa (within 5 %), runs at c_L, and the plastic wave behind it is slower;
+// every automaton that yielded sits on the yield surface.
+void tst_Lattice2D::helAndTwoWaves() {
+    const double u = 150.0, height = 40e-3;
+    SceneDesc s = specimen(3e-3, height, u, 0.0);
+    s.materials.at("steel-4340").yieldStress = 0.792e9;
+    s.solver.plasticity = true;
+    auto sim = buildSimulation(s);
+    const Moduli m = moduli(s.materials.at("steel-4340"));
+    const double cl = std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
+    const double hel = 0.792e9 * (m.K + 4.0 * m.G / 3.0) / (2.0 * m.G);
+    QVERIFY(std::abs(hel / 1.34e9 - 1.0) < 0.01);
+    const double uHel = hel / (m.rho * cl);
+    const double tEnd = 0.75 * height / cl;
+    const Arrivals elastic = runArrivals(*sim, tEnd, 0.5 * uHel, false);
+    QVERIFY2(!sim->stopped(), sim->stopped() ? sim->instability()->message().c_str() : "");
+    // sigma_yy between the fronts: automata the precursor passed (arrival before now - 4 d/c_L)
+    // that still move slower than (u_HEL + u)/2.
+    const auto& a = sim->automata;
+    double sum = 0.0;
+    int n = 0, yielded = 0;
+    const double vMid = 0.5 * (uHel + u);
+    double slowestPlastic = 1e300;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!interior(*sim, k)) continue;
+        if (a.returnFactor[k] < 1.0) {
+            ++yielded;
+            const double yield = 0.792e9;
+            QVERIFY2(std::abs(a.vonMises[k] / yield - 1.0) < 1e-9, "a yielded automaton is off the yield surface");
+        }
+        if (std::abs(a.vy[k]) >= vMid) slowestPlastic = std::min(slowestPlastic, a.y0[k]);
+        if (std::isfinite(elastic.t[k]) && elastic.t[k] < sim->time() - 6.0 * kD / cl &&
+            std::abs(a.vy[k]) < 0.8 * vMid && std::abs(a.vy[k]) > 0.5 * uHel) {
+            sum += -(a.sigmaM[k] + a.dyy[k]);
+            ++n;
+        }
+    }
+    QVERIFY(yielded > 0);
+    QVERIFY2(n > 10, qPrintable(QString::number(n)));
+    const double precursor = sum / n;
+    QVERIFY2(std::abs(precursor / hel - 1.0) < 0.05,
+             qPrintable(QString("precursor %1 Pa, HEL %2 Pa").arg(precursor).arg(hel)));
+    // The precursor front is at height - c_L t; the plastic front (v >= vMid) lags well behind.
+    const double precursorSpeed = frontSpeed(*sim, elastic, 0.45 * height, 0.8 * height);
+    QVERIFY(std::abs(precursorSpeed / cl - 1.0) < 0.02);
+    const double plasticTravel = height - slowestPlastic;
+    QVERIFY2(plasticTravel < 0.85 * cl * sim->time(),
+             qPrintable(QString("plastic front travelled %1 m, precursor %2 m").arg(plasticTravel).arg(cl * sim->time())));
+    QVERIFY(plasticTravel > 0.3 * cl * sim->time());
+}
+
+// PHYSICS.md 3.2 (a): pull a strip at u; the incident wave carries sigma_yy = -rho c_L u (here
+// tension: u < 0 pulls), doubled on reflection at the fixed end. A pair at angle n carries
+// n.sigma.n with sigma_xx = sigma_zz = lambda/(lambda + 2G) sigma_yy. It must break there exactly
+// when that reaches sigma_t: we bracket the threshold within 4 %.
+void tst_Lattice2D::barBreaksAtTheCriterion() {
+    const double height = 20e-3, st = 1.0e9;
+    auto run = [&](double fraction, double& firstBreakY) {
+        SceneDesc s = specimen(3e-3, height, 0.0, 0.0);
+        MaterialDesc& mat = s.materials.at("steel-4340");
+        mat.tensileStrength = st;
+        s.solver.fracture = true;
+        s.solver.viscosity = {0.0, 0.0, 0.05};
+        const Moduli m = moduli(mat);
+        const double cl = std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
+        // Pair along 60 degrees: sigma_n = (0.75 + 0.25 k) sigma_yy with k = lambda/(lambda + 2G).
+        const double k = m.lambda / (m.lambda + 2 * m.G);
+        const double reflected = st / (0.75 + 0.25 * k) * fraction; // doubled sigma_yy at the wall
+        const double u = reflected / 2.0 / (m.rho * cl);
+        s.compression.velocity = -u; // pulls the top upwards
+        auto sim = buildSimulation(s);
+        firstBreakY = NAN;
+        const double tEnd = 1.6 * height / cl;
+        while (sim->time() < tEnd && !sim->stopped()) {
+            sim->step();
+            if (sim->brokenPairs() > 0 && std::isnan(firstBreakY)) {
+                for (std::size_t q = 0; q < sim->pairs.size(); ++q)
+                    if (sim->pairs.state[q] == PairState::Unlinked)
+                        firstBreakY = sim->automata.y0[sim->pairs.i[q]];
+            }
+        }
+        return sim->brokenPairs();
+    };
+    double y;
+    QCOMPARE(run(0.96, y), 0LL);
+    QVERIFY(run(1.04, y) > 0);
+    QVERIFY2(y < 3 * kD, qPrintable(QString("first break at y0 = %1 m, not at the fixed end").arg(y)));
+}
+
+QTEST_APPLESS_MAIN(tst_Lattice2D)
+#include "tst_Lattice2D.moc"

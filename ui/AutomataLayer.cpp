@@ -1,0 +1,375 @@
+// AutomataLayer: the VTK pipeline of the discs and their annotations (see the header).
+//
+// Pipeline: vtkPolyData (float points, point scalars "field" in display units, point array
+// "radius" in m) -> vtkPointGaussianMapper (disc splat shader, scale array "radius" so a splat's
+// half-width is the automaton's radius in world units, not emissive, unlit) -> vtkActor. The
+// lookup table maps display-unit values, so the scalar bar reads in the unit of its title.
+#include "AutomataLayer.hpp"
+
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCoordinate.h>
+#include <vtkFloatArray.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPointGaussianMapper.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace mca::ui {
+
+namespace {
+
+// A flat disc with a thin dark rim (so touching automata stay distinguishable); the centre keeps
+// the lookup table's colour exactly. offsetVCVSOutput runs over [-1, 1] across the splat.
+constexpr const char* kDiscShader =
+    "//VTK::Color::Impl\n"
+    "float dist2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+    "if (dist2 > 1.0) { discard; }\n"
+    "if (dist2 > 0.72) { diffuseColor *= 0.45; ambientColor *= 0.45; }\n";
+
+// Categorical fields (body, material): a palette of distinct colours, one per index.
+constexpr double kPalette[][3] = {{0.894, 0.467, 0.165}, {0.259, 0.522, 0.780},
+                                  {0.349, 0.694, 0.314}, {0.839, 0.153, 0.157},
+                                  {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294},
+                                  {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
+                                  {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
+constexpr int kPaletteSize = 10;
+
+// 1, 2 or 5 times a power of ten, at most x.
+double niceBelow(double x) {
+    if (!(x > 0.0)) return 0.0;
+    const double p = std::pow(10.0, std::floor(std::log10(x)));
+    for (double m : {5.0, 2.0, 1.0})
+        if (m * p <= x) return m * p;
+    return p;
+}
+
+} // namespace
+
+DisplayUnit displayUnitFor(Field f, double maxAbs) {
+    const QString unit = fieldInfo(f).unit;
+    if (unit == "Pa") {
+        if (maxAbs >= 1e9) return {1e-9, "GPa"};
+        if (maxAbs >= 1e6) return {1e-6, "MPa"};
+        if (maxAbs >= 1e3) return {1e-3, "kPa"};
+        return {1.0, "Pa"};
+    }
+    return {1.0, unit};
+}
+
+QString formatTime(double s) {
+    const double a = std::abs(s);
+    if (a == 0.0) return "0 s";
+    if (a < 1e-6) return QString::number(s * 1e9, 'g', 4) + " ns";
+    if (a < 1e-3) return QString::number(s * 1e6, 'g', 4) + " \u00b5s";
+    if (a < 1.0) return QString::number(s * 1e3, 'g', 4) + " ms";
+    return QString::number(s, 'g', 4) + " s";
+}
+
+QString formatLength(double m) {
+    const double a = std::abs(m);
+    if (a < 1e-3) return QString::number(m * 1e6, 'g', 3) + " \u00b5m";
+    if (a < 1.0) return QString::number(m * 1e3, 'g', 3) + " mm";
+    if (a < 1e3) return QString::number(m, 'g', 3) + " m";
+    return QString::number(m * 1e-3, 'g', 3) + " km";
+}
+
+struct AutomataLayer::Impl {
+    vtkRenderer* renderer = nullptr;
+    vtkNew<vtkPolyData> poly;
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkFloatArray> scalars;
+    vtkNew<vtkFloatArray> radius;
+    vtkNew<vtkPointGaussianMapper> mapper;
+    vtkNew<vtkActor> actor;
+    vtkNew<vtkLookupTable> continuous;
+    vtkNew<vtkLookupTable> categorical;
+    vtkNew<vtkScalarBarActor> bar;
+    vtkNew<vtkTextActor> timeLabel;
+    // Scale bar: a bracket drawn in display coordinates, with its label.
+    vtkNew<vtkPolyData> scalePoly;
+    vtkNew<vtkPolyDataMapper2D> scaleMapper;
+    vtkNew<vtkActor2D> scaleActor;
+    vtkNew<vtkTextActor> scaleLabel;
+
+    Field field = Field::Pressure;
+    DisplayUnit unit;
+    double lo = 0.0, hi = 1.0; // SI
+    bool isCategorical = false;
+    double bounds[4] = {0, 0, 0, 0}; // xmin, xmax, ymin, ymax of the discs, m
+    std::size_t count = 0;
+    QColor backgroundColour{26, 28, 34};
+    QString timeText;
+
+    vtkLookupTable* lut() { return isCategorical ? categorical.Get() : continuous.Get(); }
+    const vtkLookupTable* lut() const { return isCategorical ? categorical.Get() : continuous.Get(); }
+};
+
+AutomataLayer::AutomataLayer(vtkRenderer* renderer) : d_(std::make_unique<Impl>()) {
+    Impl& d = *d_;
+    d.renderer = renderer;
+    d.points->SetDataTypeToFloat();
+    d.poly->SetPoints(d.points);
+    d.scalars->SetName("field");
+    d.radius->SetName("radius");
+    d.poly->GetPointData()->SetScalars(d.scalars);
+    d.poly->GetPointData()->AddArray(d.radius);
+
+    // Diverging cool-to-warm map (Moreland 2009): zero pressure or velocity reads as neutral.
+    vtkNew<vtkColorTransferFunction> ctf;
+    ctf->SetColorSpaceToDiverging();
+    ctf->AddRGBPoint(0.0, 0.230, 0.299, 0.754);
+    ctf->AddRGBPoint(1.0, 0.706, 0.016, 0.150);
+    d.continuous->SetNumberOfTableValues(256);
+    for (int k = 0; k < 256; ++k) {
+        double rgb[3];
+        ctf->GetColor(k / 255.0, rgb);
+        d.continuous->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
+    }
+    d.continuous->Build();
+
+    d.mapper->SetInputData(d.poly);
+    d.mapper->SetScaleArray("radius");
+    d.mapper->SetScaleFactor(1.0);
+    d.mapper->SetSplatShaderCode(kDiscShader);
+    d.mapper->EmissiveOff();
+    d.mapper->ScalarVisibilityOn();
+    d.mapper->SetScalarModeToUsePointData();
+    d.mapper->UseLookupTableScalarRangeOn();
+    d.mapper->SetLookupTable(d.continuous);
+    d.actor->SetMapper(d.mapper);
+    d.actor->GetProperty()->LightingOff();
+    d.actor->GetProperty()->SetAmbient(0.0);
+    d.actor->GetProperty()->SetDiffuse(1.0);
+    d.actor->GetProperty()->SetSpecular(0.0);
+    renderer->AddActor(d.actor);
+
+    d.bar->SetLookupTable(d.continuous);
+    d.bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    d.bar->GetPositionCoordinate()->SetValue(0.87, 0.12);
+    d.bar->SetWidth(0.11);
+    d.bar->SetHeight(0.76);
+    d.bar->SetNumberOfLabels(5);
+    d.bar->SetLabelFormat("%-#6.3g");
+    d.bar->UnconstrainedFontSizeOn();
+    renderer->AddActor2D(d.bar);
+
+    d.timeLabel->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    d.timeLabel->GetPositionCoordinate()->SetValue(0.02, 0.92);
+    d.timeLabel->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+    d.timeLabel->GetTextProperty()->SetFontFamilyToArial();
+    renderer->AddActor2D(d.timeLabel);
+
+    d.scalePoly->SetPoints(vtkNew<vtkPoints>());
+    d.scalePoly->SetLines(vtkNew<vtkCellArray>());
+    d.scaleMapper->SetInputData(d.scalePoly);
+    vtkNew<vtkCoordinate> display;
+    display->SetCoordinateSystemToDisplay();
+    d.scaleMapper->SetTransformCoordinate(display);
+    d.scaleActor->SetMapper(d.scaleMapper);
+    d.scaleActor->GetProperty()->SetColor(0.95, 0.95, 0.95);
+    d.scaleActor->GetProperty()->SetLineWidth(2.0);
+    renderer->AddActor2D(d.scaleActor);
+    d.scaleLabel->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+    d.scaleLabel->GetTextProperty()->SetJustificationToCentered();
+    renderer->AddActor2D(d.scaleLabel);
+
+    setBackground(d.backgroundColour);
+}
+
+AutomataLayer::~AutomataLayer() {
+    Impl& d = *d_;
+    d.renderer->RemoveActor(d.actor);
+    for (vtkProp* p : {static_cast<vtkProp*>(d.bar), static_cast<vtkProp*>(d.timeLabel),
+                       static_cast<vtkProp*>(d.scaleActor), static_cast<vtkProp*>(d.scaleLabel)})
+        d.renderer->RemoveActor2D(p);
+}
+
+void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& range) {
+    Impl& d = *d_;
+    const std::size_t n = s.automata();
+    d.count = n;
+    d.field = f;
+    const bool has = s.hasField(f);
+    const std::vector<float>& values = s.field(f);
+
+    // Positions and radii, in place.
+    d.points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+    auto* xyz = static_cast<float*>(d.points->GetData()->GetVoidPointer(0));
+    d.radius->SetNumberOfTuples(static_cast<vtkIdType>(n));
+    float* r = d.radius->GetPointer(0);
+    double b[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+    for (std::size_t k = 0; k < n; ++k) {
+        xyz[3 * k] = s.x[k];
+        xyz[3 * k + 1] = s.y[k];
+        xyz[3 * k + 2] = 0.0f;
+        r[k] = s.radius[k];
+        b[0] = std::min(b[0], double(s.x[k] - s.radius[k]));
+        b[1] = std::max(b[1], double(s.x[k] + s.radius[k]));
+        b[2] = std::min(b[2], double(s.y[k] - s.radius[k]));
+        b[3] = std::max(b[3], double(s.y[k] + s.radius[k]));
+        const double v = has ? values[k] : 0.0;
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+    }
+    if (n) std::copy(b, b + 4, d.bounds);
+
+    // The colour scale.
+    const FieldInfo& info = fieldInfo(f);
+    d.isCategorical = info.categorical;
+    if (!n) vmin = vmax = 0.0;
+    if (d.isCategorical) {
+        const int classes = std::max(1, static_cast<int>(std::lround(vmax)) + 1);
+        d.categorical->SetNumberOfTableValues(classes);
+        for (int k = 0; k < classes; ++k) {
+            const double* c = kPalette[k % kPaletteSize];
+            d.categorical->SetTableValue(k, c[0], c[1], c[2], 1.0);
+        }
+        d.lo = -0.5;
+        d.hi = classes - 0.5;
+        d.unit = {1.0, ""};
+    } else {
+        if (range.automatic) {
+            d.lo = vmin;
+            d.hi = vmax;
+        } else {
+            d.lo = range.min;
+            d.hi = range.max;
+        }
+        if (!(d.hi > d.lo)) { // one value everywhere: centre it in a small range
+            const double pad = std::max(std::abs(d.lo) * 0.05, 1e-12);
+            d.lo -= pad;
+            d.hi += pad;
+        }
+        d.unit = displayUnitFor(f, std::max(std::abs(d.lo), std::abs(d.hi)));
+    }
+    vtkLookupTable* lut = d.lut();
+    lut->SetTableRange(d.lo * d.unit.scale, d.hi * d.unit.scale);
+    lut->Build();
+    d.mapper->SetLookupTable(lut);
+    d.bar->SetLookupTable(lut);
+    d.bar->SetNumberOfLabels(d.isCategorical ? std::min(lut->GetNumberOfTableValues(), vtkIdType(10)) + 1 : 5);
+    d.bar->SetLabelFormat(d.isCategorical ? "%-#4.0f" : "%-#6.3g");
+    d.bar->SetTitle(barTitle().toUtf8().constData());
+
+    d.scalars->SetNumberOfTuples(static_cast<vtkIdType>(n));
+    float* out = d.scalars->GetPointer(0);
+    const auto scale = static_cast<float>(d.unit.scale);
+    for (std::size_t k = 0; k < n; ++k) out[k] = has ? values[k] * scale : 0.0f;
+
+    d.points->Modified();
+    d.radius->Modified();
+    d.scalars->Modified();
+    d.poly->Modified();
+    d.timeText = QString("t = %1   step %2").arg(formatTime(s.time)).arg(s.step);
+    if (!s.isAvailable(f)) d.timeText += QString("   (%1: not in this scene)").arg(info.label);
+    d.timeLabel->SetInput(d.timeText.toUtf8().constData());
+}
+
+QString AutomataLayer::barTitle() const {
+    const FieldInfo& info = fieldInfo(d_->field);
+    return d_->unit.label.isEmpty() ? QString(info.label)
+                                    : QString("%1 (%2)").arg(info.label, d_->unit.label);
+}
+
+QString AutomataLayer::timeText() const { return d_->timeText; }
+
+void AutomataLayer::fitCamera(int w, int h) {
+    Impl& d = *d_;
+    if (!d.count || w <= 0 || h <= 0) return;
+    // Room for the annotations: the discs go in the left 80 % of the width (the scalar bar is on
+    // the right) and the middle 70 % of the height (time label above, scale bar below).
+    constexpr double fw = 0.80, fh = 0.70;
+    const double bw = std::max(d.bounds[1] - d.bounds[0], 1e-12);
+    const double bh = std::max(d.bounds[3] - d.bounds[2], 1e-12);
+    const double s = std::max(bw / (fw * w), bh / (fh * h)); // world metres per pixel
+    const double cx = 0.5 * (d.bounds[0] + d.bounds[1]) + (0.5 - (0.02 + 0.5 * fw)) * w * s;
+    const double cy = 0.5 * (d.bounds[2] + d.bounds[3]);
+    vtkCamera* cam = d.renderer->GetActiveCamera();
+    cam->ParallelProjectionOn();
+    cam->SetFocalPoint(cx, cy, 0.0);
+    cam->SetPosition(cx, cy, 1.0);
+    cam->SetViewUp(0.0, 1.0, 0.0);
+    cam->SetParallelScale(0.5 * h * s);
+    d.renderer->ResetCameraClippingRange(cx - 1, cx + 1, cy - 1, cy + 1, -1.0, 1.0);
+}
+
+void AutomataLayer::updateAnnotations(int w, int h) {
+    Impl& d = *d_;
+    if (w <= 0 || h <= 0) return;
+    const int font = std::max(12, h / 32);
+    d.timeLabel->GetTextProperty()->SetFontSize(font);
+    d.scaleLabel->GetTextProperty()->SetFontSize(std::max(11, font - 2));
+    d.bar->GetTitleTextProperty()->SetFontSize(std::max(11, font - 2));
+    d.bar->GetLabelTextProperty()->SetFontSize(std::max(10, font - 4));
+    d.bar->GetTitleTextProperty()->SetColor(0.95, 0.95, 0.95);
+    d.bar->GetLabelTextProperty()->SetColor(0.95, 0.95, 0.95);
+
+    // Scale bar: a nice length close to a fifth of the view, lower left.
+    const double perPx = 2.0 * d.renderer->GetActiveCamera()->GetParallelScale() / h;
+    const double length = niceBelow(0.2 * w * perPx);
+    const bool show = d.count > 0 && length > 0.0;
+    d.scaleActor->SetVisibility(show);
+    d.scaleLabel->SetVisibility(show);
+    if (!show) return;
+    const double px = length / perPx;
+    const double x0 = 0.03 * w, y0 = 0.06 * h, tick = std::max(4.0, 0.012 * h);
+    vtkPoints* pts = d.scalePoly->GetPoints();
+    pts->SetNumberOfPoints(6);
+    pts->SetPoint(0, x0, y0, 0);
+    pts->SetPoint(1, x0 + px, y0, 0);
+    pts->SetPoint(2, x0, y0 - tick, 0);
+    pts->SetPoint(3, x0, y0 + tick, 0);
+    pts->SetPoint(4, x0 + px, y0 - tick, 0);
+    pts->SetPoint(5, x0 + px, y0 + tick, 0);
+    vtkNew<vtkCellArray> lines;
+    for (vtkIdType k = 0; k < 6; k += 2) {
+        const vtkIdType ids[2] = {k, k + 1};
+        lines->InsertNextCell(2, ids);
+    }
+    d.scalePoly->SetLines(lines);
+    pts->Modified();
+    d.scalePoly->Modified();
+    d.scaleLabel->SetInput(formatLength(length).toUtf8().constData());
+    d.scaleLabel->SetDisplayPosition(static_cast<int>(x0 + 0.5 * px), static_cast<int>(y0 + tick + 4));
+}
+
+bool AutomataLayer::empty() const { return d_->count == 0; }
+std::size_t AutomataLayer::automata() const { return d_->count; }
+double AutomataLayer::rangeMin() const { return d_->lo; }
+double AutomataLayer::rangeMax() const { return d_->hi; }
+
+QColor AutomataLayer::colourFor(double value) const {
+    double rgb[3];
+    const_cast<vtkLookupTable*>(d_->lut())->GetColor(value * d_->unit.scale, rgb);
+    return QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]),
+                            static_cast<float>(rgb[2]));
+}
+
+void AutomataLayer::setBackground(const QColor& c) {
+    d_->backgroundColour = c;
+    d_->renderer->SetBackground(c.redF(), c.greenF(), c.blueF());
+}
+
+QColor AutomataLayer::background() const { return d_->backgroundColour; }
+
+} // namespace mca::ui

@@ -1,0 +1,39 @@
+// GraphicsSetup: the default surface format, the GLX choice and the heap padding (see the header).
+#include "GraphicsSetup.hpp"
+
+#include <QSurfaceFormat>
+
+#include <cstdlib>
+#include <malloc.h>
+
+namespace mca::ui {
+
+void prepareGraphics() {
+    mallopt(M_TOP_PAD, 64 << 20);
+    // Respect an explicit choice (a developer may want to try EGL); overwrite = 0.
+    setenv("QT_XCB_GL_INTEGRATION", "xcb_glx", 0);
+
+    QSurfaceFormat format;
+    format.setRenderableType(QSurfaceFormat::OpenGL);
+    format.setVersion(3, 2);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    format.setDepthBufferSize(24);
+    format.setStencilBufferSize(8);
+    format.setAlphaBufferSize(8);
+    format.setSamples(0);
+    format.setSwapBehavior(QSurfaceFormat::DoubleBuffer);
+    QSurfaceFormat::setDefaultFormat(format);
+}
+
+bool haveXDisplay(QString* why) {
+    const char* display = std::getenv("DISPLAY");
+    if (display && *display) return true;
+    if (why)
+        *why = QStringLiteral(
+            "no X display (DISPLAY is not set): rendering needs one, even offscreen, because "
+            "Debian's VTK has no EGL or OSMesa window; run under a virtual display, e.g. "
+            "\"xvfb-run -a mca-studio ...\"");
+    return false;
+}
+
+} // namespace mca::ui

@@ -1,0 +1,449 @@
+// MainWindow: actions, menus, docks, the snapshot hand-off, files, exports, settings and the
+// questions that protect the user's work.
+#include "MainWindow.hpp"
+
+#include "CsvExport.hpp"
+#include "LivePlot.hpp"
+#include "MaterialEditor.hpp"
+#include "OffscreenExport.hpp"
+#include "OffscreenRenderer.hpp"
+#include "RunController.hpp"
+#include "RunPanel.hpp"
+#include "SceneDocument.hpp"
+#include "ScenePanel.hpp"
+#include "ViewPanel.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QMenuBar>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QToolBar>
+#include <QUndoStack>
+
+namespace mca::ui {
+
+namespace {
+constexpr int kMaxRecentFiles = 8;
+const char* const kSceneFilter = "Scene files (*.json);;All files (*)";
+} // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+    setObjectName("mainWindow");
+    doc_ = new SceneDocument(this);
+    run_ = new RunController(this);
+    asker_ = [this](const QString& title, const QString& text, QMessageBox::StandardButtons buttons,
+                    QMessageBox::StandardButton def) {
+        return QMessageBox::question(this, title, text, buttons, def);
+    };
+
+    view_ = new ViewPanel(this);
+    setCentralWidget(view_);
+    buildActions();
+    buildDocks();
+    buildMenus();
+
+    connect(doc_, &SceneDocument::changed, this, [this] {
+        updateActions();
+        updateTitle();
+    });
+    connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+    connect(doc_, &SceneDocument::filePathChanged, this, &MainWindow::updateTitle);
+    connect(run_, &RunController::snapshotTaken, this, &MainWindow::onSnapshot);
+    connect(run_, &RunController::stateChanged, this, &MainWindow::updateActions);
+    connect(run_, &RunController::runEnded, this, &MainWindow::onRunEnded);
+    connect(view_, &ViewPanel::fieldChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
+
+    plot_->setPlots(doc_->typeUi().plots);
+    readSettings();
+    updateActions();
+    updateTitle();
+    statusBar()->showMessage(tr("Edit the scene, then Run"));
+}
+
+MainWindow::~MainWindow() {
+    view_->clear();  // the view must not keep the run's snapshot...
+    run_->discard(); // ...when the solver thread is stopped and joined here
+}
+
+QAction* MainWindow::action(const QString& name) const {
+    return findChild<QAction*>(name, Qt::FindDirectChildrenOnly);
+}
+
+void MainWindow::buildActions() {
+    auto make = [this](const QString& name, const QString& text, const QKeySequence& key,
+                       auto&& slot) {
+        auto* a = new QAction(text, this);
+        a->setObjectName(name);
+        if (!key.isEmpty()) a->setShortcut(key);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+    make("new", tr("&New scene"), QKeySequence::New, [this] { newScene(0); });
+    make("open", tr("&Open scene..."), QKeySequence::Open, &MainWindow::openDialog);
+    make("save", tr("&Save scene"), QKeySequence::Save, &MainWindow::save);
+    make("saveAs", tr("Save scene &as..."), QKeySequence::SaveAs, &MainWindow::saveAsDialog);
+    make("exportImage", tr("Export &image..."), QKeySequence(), &MainWindow::exportImageDialog);
+    make("exportSeries", tr("Export time &series (CSV)..."), QKeySequence(),
+         &MainWindow::exportSeriesDialog);
+    make("exportField", tr("Export &field snapshot (CSV)..."), QKeySequence(),
+         &MainWindow::exportFieldDialog);
+    make("quit", tr("&Quit"), QKeySequence::Quit, &MainWindow::close);
+    make("run", tr("Run"), QKeySequence(Qt::CTRL | Qt::Key_R), &MainWindow::startRun);
+    make("pause", tr("Pause"), QKeySequence(Qt::Key_F6), [this] { run_->pause(); });
+    make("resume", tr("Resume"), QKeySequence(Qt::Key_F5), [this] { run_->resume(); });
+    make("step", tr("Step"), QKeySequence(Qt::Key_F10), [this] { run_->step(); });
+    make("stop", tr("Stop"), QKeySequence(Qt::SHIFT | Qt::Key_F5), [this] { run_->stop(); });
+    make("reset", tr("Reset"), QKeySequence(), &MainWindow::resetRun);
+    QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setObjectName("undo");
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setObjectName("redo");
+    redo->setShortcut(QKeySequence::Redo);
+}
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(action("new"));
+    for (int k = 1; k < sceneTypes().size(); ++k)
+        file->addAction(tr("New %1").arg(sceneTypes()[k].title), this, [this, k] { newScene(k); });
+    file->addAction(action("open"));
+    recentMenu_ = file->addMenu(tr("Open &recent"));
+    file->addAction(action("save"));
+    file->addAction(action("saveAs"));
+    file->addSeparator();
+    file->addAction(action("exportImage"));
+    file->addAction(action("exportSeries"));
+    file->addAction(action("exportField"));
+    file->addSeparator();
+    file->addAction(action("quit"));
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    edit->addAction(action("undo"));
+    edit->addAction(action("redo"));
+    QMenu* runMenu = menuBar()->addMenu(tr("&Run"));
+    for (const char* n : {"run", "pause", "resume", "step", "stop", "reset"})
+        runMenu->addAction(action(n));
+    QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu->addAction(d->toggleViewAction());
+    for (QToolBar* t : findChildren<QToolBar*>()) viewMenu->addAction(t->toggleViewAction());
+    updateRecentMenu();
+}
+
+void MainWindow::buildDocks() {
+    QList<QAction*> runActions;
+    for (const char* n : {"run", "pause", "resume", "step", "stop", "reset"})
+        runActions << action(n);
+    runPanel_ = new RunPanel(runActions, this);
+    auto* bar = addToolBar(tr("Run"));
+    bar->setObjectName("runToolBar");
+    bar->addWidget(runPanel_);
+
+    scenePanel_ = new ScenePanel(doc_, this);
+    materialEditor_ = new MaterialEditor(doc_, this);
+    auto* tabs = new QTabWidget(this);
+    tabs->setObjectName("editorTabs");
+    for (auto [w, title] : {std::pair<QWidget*, QString>{scenePanel_, tr("Scene")},
+                            std::pair<QWidget*, QString>{materialEditor_, tr("Material")}}) {
+        auto* scroll = new QScrollArea(this);
+        scroll->setWidget(w);
+        scroll->setWidgetResizable(true);
+        tabs->addTab(scroll, title);
+    }
+    auto* left = new QDockWidget(tr("Scene"), this);
+    left->setObjectName("sceneDock");
+    left->setWidget(tabs);
+    addDockWidget(Qt::LeftDockWidgetArea, left);
+
+    plot_ = new LivePlot(this);
+    auto* bottom = new QDockWidget(tr("Plots"), this);
+    bottom->setObjectName("plotDock");
+    bottom->setWidget(plot_);
+    addDockWidget(Qt::BottomDockWidgetArea, bottom);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The run.
+
+bool MainWindow::startRun() {
+    if (!doc_->isValid()) {
+        showError(tr("The scene cannot run"), doc_->errorMessage());
+        return false;
+    }
+    if (run_->isActive() || !okToDiscardResults(tr("Start a new run")))
+        return false;
+    view_->clear();
+    plot_->setPlots(doc_->typeUi().plots);
+    runPanel_->clearProgress();
+    RunnerOptions options;
+    options.fields = view_->fieldMask();
+    run_->start(*doc_->scene(), options);
+    resultsSaved_ = false;
+    view_->fitToAutomata();
+    statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
+    updateActions();
+    return true;
+}
+
+bool MainWindow::resetRun() {
+    if (!run_->hasRun()) return true;
+    if (!okToDiscardResults(tr("Reset"))) return false;
+    view_->clear();
+    run_->discard();
+    resultsSaved_ = true;
+    runPanel_->clearProgress();
+    plot_->clear();
+    updateActions();
+    statusBar()->showMessage(tr("Run discarded"));
+    return true;
+}
+
+void MainWindow::onSnapshot() {
+    const Snapshot* s = run_->snapshot();
+    if (!s) return;
+    view_->showSnapshot(s);
+    runPanel_->showProgress(*s);
+    plot_->update(run_->history());
+}
+
+void MainWindow::onRunEnded(RunState state, const QString& message) {
+    QString text;
+    switch (state) {
+    case RunState::Finished: text = tr("Finished"); break;
+    case RunState::Stopped: text = tr("Stopped"); break;
+    case RunState::Unstable: text = tr("The run became unstable"); break;
+    case RunState::Failed: text = tr("The run failed"); break;
+    default: break;
+    }
+    if (!message.isEmpty()) text += ": " + message;
+    statusBar()->showMessage(text);
+    runPanel_->setToolTip(text);
+    updateActions();
+}
+
+void MainWindow::updateActions() {
+    const RunState st = run_->state();
+    const bool active = run_->isActive();
+    QAction* runAction = action("run");
+    runAction->setEnabled(doc_->isValid() && !active);
+    runAction->setToolTip(doc_->isValid() ? tr("Run the scene")
+                                          : tr("Fix the scene first: %1").arg(doc_->errorMessage()));
+    action("pause")->setEnabled(active && st == RunState::Running);
+    action("resume")->setEnabled(active && st == RunState::Paused);
+    action("step")->setEnabled(active);
+    action("stop")->setEnabled(active);
+    action("reset")->setEnabled(run_->hasRun());
+    const bool haveSnapshot = run_->snapshot() != nullptr;
+    action("exportImage")->setEnabled(haveSnapshot);
+    action("exportField")->setEnabled(haveSnapshot);
+    action("exportSeries")->setEnabled(run_->history().rowCount() > 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Questions.
+
+bool MainWindow::hasUnsavedResults() const { return run_->hasRun() && !resultsSaved_; }
+
+bool MainWindow::okToDiscardResults(const QString& what) {
+    if (!hasUnsavedResults()) return true;
+    const auto answer = asker_(
+        what, tr("The results of the current run have not been exported. Discard them?"),
+        QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+    return answer == QMessageBox::Discard;
+}
+
+bool MainWindow::okToDiscardEdits() {
+    if (!doc_->isModified()) return true;
+    const auto answer =
+        asker_(tr("Unsaved scene"), tr("The scene %1 has unsaved changes. Save them?").arg(doc_->displayName()),
+               QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Save) return save();
+    return answer == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (!okToDiscardEdits() || !okToDiscardResults(tr("Quit"))) {
+        e->ignore();
+        return;
+    }
+    writeSettings();
+    view_->clear();
+    run_->discard(); // stops the solver and joins its thread before the window goes
+    e->accept();
+}
+
+void MainWindow::showError(const QString& title, const QString& message) {
+    statusBar()->showMessage(title + ": " + message);
+    asker_(title, message, QMessageBox::Ok, QMessageBox::Ok);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files.
+
+// A new or opened scene replaces the document only: the run (and its results) stays until the
+// next Run or Reset, which ask about it.
+void MainWindow::newScene(int typeIndex) {
+    if (!okToDiscardEdits()) return;
+    doc_->reset(sceneTypes()[typeIndex].defaultDocument());
+}
+
+bool MainWindow::openScene(const QString& path) {
+    if (!okToDiscardEdits()) return false;
+    QString error;
+    if (!doc_->load(path, &error)) {
+        showError(tr("Cannot open the scene"), error);
+        return false;
+    }
+    addRecentFile(path);
+    statusBar()->showMessage(doc_->isValid() ? tr("Opened %1").arg(path)
+                                             : tr("Opened %1; it has problems: %2")
+                                                   .arg(path, doc_->errorMessage()));
+    return true;
+}
+
+void MainWindow::openDialog() {
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Open scene"), lastDirectory(), tr(kSceneFilter));
+    if (!path.isEmpty()) openScene(path);
+}
+
+bool MainWindow::saveScene(const QString& path) {
+    QString error;
+    if (!doc_->save(path, &error)) {
+        showError(tr("Cannot save the scene"), error);
+        return false;
+    }
+    addRecentFile(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path));
+    return true;
+}
+
+bool MainWindow::save() {
+    if (doc_->filePath().isEmpty()) return saveAsDialog();
+    return saveScene(doc_->filePath());
+}
+
+bool MainWindow::saveAsDialog() {
+    // The dialog asks before replacing an existing file.
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save scene"), lastDirectory(),
+                                                      tr(kSceneFilter));
+    return !path.isEmpty() && saveScene(path);
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+    QSettings settings;
+    QStringList files = settings.value("recentFiles").toStringList();
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    files.removeAll(absolute);
+    files.prepend(absolute);
+    while (files.size() > kMaxRecentFiles) files.removeLast();
+    settings.setValue("recentFiles", files);
+    settings.setValue("lastDirectory", QFileInfo(absolute).absolutePath());
+    updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList files = QSettings().value("recentFiles").toStringList();
+    for (const QString& f : files)
+        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openScene(f); })
+            ->setToolTip(f);
+    recentMenu_->setEnabled(!files.isEmpty());
+}
+
+QString MainWindow::lastDirectory() const { return QSettings().value("lastDirectory").toString(); }
+
+void MainWindow::updateTitle() {
+    setWindowTitle(QString("%1[*] - MCA Studio").arg(doc_->displayName()));
+    setWindowModified(doc_->isModified());
+}
+
+void MainWindow::readSettings() {
+    QSettings s;
+    if (!restoreGeometry(s.value("window/geometry").toByteArray())) resize(1280, 820);
+    restoreState(s.value("window/state").toByteArray());
+    const auto field = fieldFromName(s.value("view/field", "pressure").toString().toStdString());
+    if (field) view_->setField(*field);
+}
+
+void MainWindow::writeSettings() {
+    QSettings s;
+    s.setValue("window/geometry", saveGeometry());
+    s.setValue("window/state", saveState());
+    s.setValue("view/field", QString(fieldInfo(view_->field()).name));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exports.
+
+bool MainWindow::exportImage(const QString& path, QSize size, QString* error) {
+    const Snapshot* s = run_->snapshot();
+    if (!s) {
+        if (error) *error = tr("nothing to export: no run has produced a snapshot");
+        return false;
+    }
+    if (!exporter_) exporter_ = std::make_unique<OffscreenRenderer>();
+    const QImage image = exporter_->render(*s, view_->field(), view_->range(), size);
+    // Replacing a file was confirmed by the save dialog (or is the caller's decision).
+    return writePngAtomically(image, path, true, error);
+}
+
+bool MainWindow::exportSeriesCsv(const QString& path, QString* error) {
+    if (!writeSeriesCsv(run_->history(), path, error)) return false;
+    if (isFinal(run_->state())) resultsSaved_ = true; // the whole run is in the file
+    return true;
+}
+
+bool MainWindow::exportFieldCsv(const QString& path, QString* error) {
+    const Snapshot* s = run_->snapshot();
+    if (!s) {
+        if (error) *error = tr("nothing to export: no run has produced a snapshot");
+        return false;
+    }
+    return writeFieldCsv(*s, path, error);
+}
+
+void MainWindow::exportImageDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export image"), lastDirectory(),
+                                                      tr("PNG images (*.png)"));
+    if (path.isEmpty()) return;
+    bool ok = false;
+    const QString text = QInputDialog::getText(this, tr("Image size"),
+                                               tr("Width x height in pixels:"), QLineEdit::Normal,
+                                               exportSize_, &ok);
+    if (!ok) return;
+    QString error;
+    const auto size = parseImageSize(text, &error);
+    if (!size) return showError(tr("Cannot export the image"), error);
+    exportSize_ = text;
+    if (!exportImage(path, *size, &error)) return showError(tr("Cannot export the image"), error);
+    statusBar()->showMessage(tr("Wrote %1").arg(path));
+}
+
+void MainWindow::exportSeriesDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export time series"),
+                                                      lastDirectory(), tr("CSV files (*.csv)"));
+    QString error;
+    if (path.isEmpty()) return;
+    if (!exportSeriesCsv(path, &error)) return showError(tr("Cannot export"), error);
+    statusBar()->showMessage(tr("Wrote %1").arg(path));
+}
+
+void MainWindow::exportFieldDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export field snapshot"),
+                                                      lastDirectory(), tr("CSV files (*.csv)"));
+    QString error;
+    if (path.isEmpty()) return;
+    if (!exportFieldCsv(path, &error)) return showError(tr("Cannot export"), error);
+    statusBar()->showMessage(tr("Wrote %1").arg(path));
+}
+
+} // namespace mca::ui

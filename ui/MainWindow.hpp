@@ -1,0 +1,123 @@
+// MainWindow: MCA Studio's window. It wires the scene document and its editors, the run
+// controller, the live view and the live plot, and owns the file and export commands.
+//
+// Layout: the live view in the centre; the scene panel and the material editor in a dock on the
+// left; the live plot in a dock at the bottom; the run controls and progress in a tool bar.
+// Layout, geometry, the colouring field and the recent files persist in QSettings.
+//
+// Data flow: edits go into the SceneDocument (undoable); Run hands its validated SceneDesc to the
+// RunController, whose 30 Hz tick brings the newest snapshot; each new snapshot is shown once
+// (view, progress, plot). Nothing here waits for the solver.
+//
+// Questions that guard the user's work: before discarding unsaved scene edits (new, open, close)
+// and before discarding the results of a run whose time series has not been exported (run again,
+// reset, close; a new or opened scene leaves the run alone). They go through an Asker, which tests replace; the dialog-driven
+// commands use file dialogs that ask before replacing a file. Closing during a run stops the
+// solver thread and joins it before the window goes.
+#pragma once
+
+#include "mca/Snapshot.hpp"
+
+#include <QMainWindow>
+#include <QMessageBox>
+#include <QSize>
+
+#include <functional>
+#include <memory>
+
+class QMenu;
+
+namespace mca::ui {
+
+class SceneDocument;
+class ScenePanel;
+class MaterialEditor;
+class RunController;
+class RunPanel;
+class ViewPanel;
+class LivePlot;
+class OffscreenRenderer;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+
+public:
+    explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    // Files. openScene asks before discarding unsaved edits; returns whether it opened.
+    bool openScene(const QString& path);
+    bool saveScene(const QString& path);
+
+    // Starts a run of the current scene (after asking about unsaved results); false when the
+    // scene is invalid or the user declined.
+    bool startRun();
+    // Stops and forgets the run (after asking about unsaved results).
+    bool resetRun();
+
+    // Exports without dialogs (the menu commands ask for the file and size, then call these).
+    bool exportImage(const QString& path, QSize size, QString* error = nullptr);
+    bool exportSeriesCsv(const QString& path, QString* error = nullptr);
+    bool exportFieldCsv(const QString& path, QString* error = nullptr);
+
+    bool hasUnsavedResults() const;
+
+    SceneDocument* document() const { return doc_; }
+    RunController* runController() const { return run_; }
+    ViewPanel* viewPanel() const { return view_; }
+    ScenePanel* scenePanel() const { return scenePanel_; }
+    MaterialEditor* materialEditor() const { return materialEditor_; }
+    RunPanel* runPanel() const { return runPanel_; }
+    LivePlot* livePlot() const { return plot_; }
+    // The window's actions by object name: "run", "pause", "resume", "step", "stop", "reset",
+    // "new", "open", "save", "saveAs", "exportImage", "exportSeries", "exportField", "undo", "redo".
+    QAction* action(const QString& name) const;
+
+    using Asker = std::function<QMessageBox::StandardButton(
+        const QString& title, const QString& text, QMessageBox::StandardButtons buttons,
+        QMessageBox::StandardButton defaultButton)>;
+    void setAsker(Asker asker) { asker_ = std::move(asker); }
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
+private:
+    void buildActions();
+    void buildMenus();
+    void buildDocks();
+    void onSnapshot();
+    void onRunEnded(RunState state, const QString& message);
+    void updateActions();
+    void updateTitle();
+    void newScene(int typeIndex);
+    void openDialog();
+    bool save();
+    bool saveAsDialog();
+    void exportImageDialog();
+    void exportSeriesDialog();
+    void exportFieldDialog();
+    // True when it is fine to throw away the scene edits / the run's results.
+    bool okToDiscardEdits();
+    bool okToDiscardResults(const QString& what);
+    void addRecentFile(const QString& path);
+    void updateRecentMenu();
+    void readSettings();
+    void writeSettings();
+    QString lastDirectory() const;
+    void showError(const QString& title, const QString& message);
+
+    SceneDocument* doc_ = nullptr;
+    RunController* run_ = nullptr;
+    ScenePanel* scenePanel_ = nullptr;
+    MaterialEditor* materialEditor_ = nullptr;
+    RunPanel* runPanel_ = nullptr;
+    ViewPanel* view_ = nullptr;
+    LivePlot* plot_ = nullptr;
+    QMenu* recentMenu_ = nullptr;
+    std::unique_ptr<OffscreenRenderer> exporter_;
+    Asker asker_;
+    bool resultsSaved_ = true; // the current run's series has been exported after it ended
+    QString exportSize_ = "1920x1080";
+};
+
+} // namespace mca::ui

@@ -1,0 +1,208 @@
+// MaterialEditor: the material's fields, its reset, and the pressure-strain chart.
+//
+// The chart plots p = -f(eps) (GPa) against the compression -eps from 0 to 0.3, with f from
+// core's VolumeResponse: linear K eps, and the shock adiabat K eps / (1 + b eps)^2 continued past
+// its cap (solver.capped_tangent_ratio, default 30) as the solver does.
+#include "MaterialEditor.hpp"
+
+#include "ScenePanel.hpp"
+
+#include "mca/SceneIO.hpp"
+#include "mca/VolumeResponse.hpp"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLineSeries>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QValueAxis>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace mca::ui {
+
+namespace {
+constexpr double kMaxCompression = 0.3;
+constexpr int kCurvePoints = 121;
+} // namespace
+
+MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    auto* layout = new QVBoxLayout(this);
+    auto* form = new QFormLayout;
+    name_ = new QComboBox(this);
+    name_->setObjectName("materialName");
+    name_->setToolTip(tr("Material to edit: a preset or a material of the scene"));
+    connect(name_, &QComboBox::activated, this, [this] {
+        // Picking the scene's own material keeps following it; another one stops following.
+        const Json field = doc_->value(materialFieldPath(*doc_));
+        followScene_ = field.is_string() && QString::fromStdString(field.get<std::string>()) ==
+                                                name_->currentText();
+        refresh();
+    });
+    form->addRow(tr("Material"), name_);
+    for (const FieldSpec& spec : materialFieldSpecs()) {
+        Row row;
+        row.spec = spec;
+        row.edit = new QLineEdit(this);
+        row.edit->setObjectName("material." + spec.path);
+        row.edit->setToolTip(spec.help);
+        connect(row.edit, &QLineEdit::editingFinished, this, [this, key = spec.path] {
+            if (refreshing_) return;
+            for (const Row& r : rows_) {
+                if (r.spec.path != key) continue;
+                const Json v = parseFieldText(r.spec, r.edit->text());
+                // An emptied field goes back to the preset's value (the override is removed).
+                doc_->setValue(keyPath(key), v,
+                               tr("Set %1 of %2").arg(r.spec.label, materialName()));
+            }
+        });
+        row.error = new QLabel(this);
+        row.error->setObjectName("error:material." + spec.path);
+        row.error->setWordWrap(true);
+        row.error->setStyleSheet("color: #d33;");
+        row.error->hide();
+        auto* cell = new QWidget(this);
+        auto* v = new QVBoxLayout(cell);
+        v->setContentsMargins(0, 0, 0, 0);
+        v->setSpacing(2);
+        v->addWidget(row.edit);
+        v->addWidget(row.error);
+        form->addRow(spec.unit.isEmpty() ? spec.label : spec.label + " (" + spec.unit + ")", cell);
+        rows_.push_back(row);
+    }
+    layout->addLayout(form);
+    auto* reset = new QPushButton(tr("Reset to preset"), this);
+    reset->setObjectName("materialReset");
+    reset->setToolTip(tr("Remove the scene's changes to this material"));
+    connect(reset, &QPushButton::clicked, this, [this] {
+        if (materialPresets().count(materialName().toStdString()))
+            doc_->setValue("materials." + materialName(), nullptr,
+                           tr("Reset %1 to its preset").arg(materialName()));
+    });
+    layout->addWidget(reset);
+    description_ = new QLabel(this);
+    description_->setWordWrap(true);
+    layout->addWidget(description_);
+
+    chart_ = new QChart;
+    chart_->setTitle(tr("Pressure against compression"));
+    chart_->setMargins(QMargins(2, 2, 2, 2));
+    linear_ = new QLineSeries;
+    linear_->setName(tr("linear"));
+    adiabat_ = new QLineSeries;
+    adiabat_->setName(tr("shock adiabat"));
+    chart_->addSeries(linear_);
+    chart_->addSeries(adiabat_);
+    axisX_ = new QValueAxis;
+    axisX_->setTitleText(tr("compression -\u03b5"));
+    axisX_->setRange(0.0, kMaxCompression);
+    axisY_ = new QValueAxis;
+    axisY_->setTitleText(tr("pressure (GPa)"));
+    chart_->addAxis(axisX_, Qt::AlignBottom);
+    chart_->addAxis(axisY_, Qt::AlignLeft);
+    for (QLineSeries* s : {linear_, adiabat_}) {
+        s->attachAxis(axisX_);
+        s->attachAxis(axisY_);
+    }
+    auto* view = new QChartView(chart_, this);
+    view->setObjectName("pressureStrainChart");
+    view->setRenderHint(QPainter::Antialiasing);
+    view->setMinimumHeight(220);
+    layout->addWidget(view, 1);
+
+    connect(doc_, &SceneDocument::changed, this, &MaterialEditor::refresh);
+    refresh();
+}
+
+QString MaterialEditor::materialName() const { return name_->currentText(); }
+
+QString MaterialEditor::keyPath(const QString& key) const {
+    return "materials." + materialName() + "." + key;
+}
+
+double MaterialEditor::resolvedValue(const QString& key) const {
+    const Json v = doc_->value(keyPath(key));
+    if (v.is_number()) return v.get<double>();
+    const auto& presets = materialPresets();
+    const auto it = presets.find(materialName().toStdString());
+    if (it == presets.end()) return std::nan("");
+    const MaterialDesc& m = it->second;
+    if (key == "density") return m.density;
+    if (key == "c0") return m.c0;
+    if (key == "b") return m.b;
+    if (key == "shear_modulus") return m.shearModulus;
+    if (key == "yield_stress") return m.yieldStress;
+    return std::nan("");
+}
+
+void MaterialEditor::refresh() {
+    refreshing_ = true;
+    {
+        const QSignalBlocker block(name_);
+        const QString current = name_->currentText();
+        QString wanted = current;
+        const Json field = doc_->value(materialFieldPath(*doc_));
+        if ((followScene_ || wanted.isEmpty()) && field.is_string())
+            wanted = QString::fromStdString(field.get<std::string>());
+        name_->clear();
+        name_->addItems(materialNames(*doc_));
+        int index = name_->findText(wanted);
+        if (index < 0) index = 0;
+        name_->setCurrentIndex(index);
+    }
+    for (Row& row : rows_) {
+        const Json own = doc_->value(keyPath(row.spec.path));
+        QString text;
+        if (!own.is_null()) text = fieldText(row.spec, own);
+        else if (const double v = resolvedValue(row.spec.path); std::isfinite(v))
+            text = fieldText(row.spec, Json(v));
+        if (parseFieldText(row.spec, row.edit->text()) != parseFieldText(row.spec, text))
+            row.edit->setText(text);
+        // Overridden values are bold: they are the scene's, not the preset's.
+        QFont f = row.edit->font();
+        f.setBold(!own.is_null());
+        row.edit->setFont(f);
+        const QString message = doc_->fieldError(keyPath(row.spec.path));
+        row.error->setText(message);
+        row.error->setVisible(!message.isEmpty());
+        markInvalid(row.edit, !message.isEmpty());
+    }
+    const auto& presets = materialPresets();
+    const auto it = presets.find(materialName().toStdString());
+    description_->setText(it != presets.end() ? QString::fromStdString(it->second.description)
+                                              : tr("Defined by the scene."));
+    refreshing_ = false;
+    updateChart();
+}
+
+QList<QPointF> MaterialEditor::linearCurve() const { return linear_->points(); }
+QList<QPointF> MaterialEditor::adiabatCurve() const { return adiabat_->points(); }
+
+void MaterialEditor::updateChart() {
+    const double rho = resolvedValue("density"), c0 = resolvedValue("c0"), b = resolvedValue("b");
+    QList<QPointF> lin, adi;
+    if (std::isfinite(rho) && std::isfinite(c0) && std::isfinite(b) && rho > 0 && c0 > 0 && b >= 0) {
+        const Json ratioJson = doc_->value("solver.capped_tangent_ratio");
+        const double ratio = ratioJson.is_number() ? ratioJson.get<double>() : 30.0;
+        const double K = rho * c0 * c0;
+        const VolumeResponse linear = VolumeResponse::linear(K);
+        const VolumeResponse adiabat = VolumeResponse::shockAdiabat(K, b, ratio);
+        for (int k = 0; k < kCurvePoints; ++k) {
+            const double compression = kMaxCompression * k / (kCurvePoints - 1);
+            lin.append({compression, -linear.stress(-compression) * 1e-9});
+            adi.append({compression, -adiabat.stress(-compression) * 1e-9});
+        }
+    }
+    linear_->replace(lin);
+    adiabat_->replace(adi);
+    double top = 1.0;
+    for (const QPointF& p : lin + adi) top = std::max(top, p.y());
+    axisY_->setRange(0.0, top * 1.05);
+}
+
+} // namespace mca::ui

@@ -1,0 +1,82 @@
+// RunPanel: tool buttons for the actions, and the progress read from each snapshot.
+#include "RunPanel.hpp"
+
+#include "AutomataLayer.hpp"
+
+#include <QAction>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QProgressBar>
+#include <QToolButton>
+
+#include <cmath>
+
+namespace mca::ui {
+
+namespace {
+constexpr int kBarSteps = 1000;
+}
+
+QString formatDuration(double s) {
+    if (!std::isfinite(s) || s < 0) return "?";
+    const auto t = static_cast<long long>(std::llround(s));
+    if (t >= 3600) return QString("%1 h %2 min").arg(t / 3600).arg((t / 60) % 60, 2, 10, QChar('0'));
+    if (t >= 60) return QString("%1 min %2 s").arg(t / 60).arg(t % 60, 2, 10, QChar('0'));
+    return QString("%1 s").arg(t);
+}
+
+RunPanel::RunPanel(const QList<QAction*>& actions, QWidget* parent) : QWidget(parent) {
+    auto* row = new QHBoxLayout(this);
+    row->setContentsMargins(4, 2, 4, 2);
+    for (QAction* a : actions) {
+        auto* b = new QToolButton(this);
+        b->setDefaultAction(a);
+        b->setObjectName("button:" + a->objectName());
+        b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+        row->addWidget(b);
+    }
+    bar_ = new QProgressBar(this);
+    bar_->setObjectName("progress");
+    bar_->setRange(0, kBarSteps);
+    bar_->setMinimumWidth(220);
+    row->addWidget(bar_, 1);
+    state_ = new QLabel(this);
+    state_->setObjectName("runState");
+    rate_ = new QLabel(this);
+    rate_->setObjectName("rate");
+    eta_ = new QLabel(this);
+    eta_->setObjectName("eta");
+    for (QLabel* l : {state_, rate_, eta_}) row->addWidget(l);
+    clearProgress();
+}
+
+void RunPanel::clearProgress() {
+    bar_->setValue(0);
+    bar_->setFormat(tr("no run"));
+    state_->setText(tr("idle"));
+    rate_->clear();
+    eta_->clear();
+}
+
+QString RunPanel::stateText() const { return state_->text(); }
+
+void RunPanel::showProgress(const Snapshot& s) {
+    const double frac = s.endTime > 0 ? std::clamp(s.time / s.endTime, 0.0, 1.0) : 0.0;
+    bar_->setValue(static_cast<int>(std::lround(frac * kBarSteps)));
+    bar_->setFormat(QString("t = %1 of %2").arg(formatTime(s.time), formatTime(s.endTime)));
+    state_->setText(toString(s.state));
+    const double stepsPerSecond = s.wallSeconds > 0 ? s.step / s.wallSeconds : 0.0;
+    rate_->setText(tr("%1 steps/s, %2 automaton-steps/s")
+                       .arg(stepsPerSecond, 0, 'g', 3)
+                       .arg(s.automatonStepsPerSecond, 0, 'g', 3));
+    if (s.state == RunState::Running && s.time > 0 && s.wallSeconds > 0) {
+        const double eta = (s.endTime - s.time) * s.wallSeconds / s.time;
+        eta_->setText(tr("ETA %1").arg(formatDuration(eta)));
+    } else if (isFinal(s.state)) {
+        eta_->setText(tr("took %1").arg(formatDuration(s.wallSeconds)));
+    } else {
+        eta_->clear();
+    }
+}
+
+} // namespace mca::ui

@@ -1,0 +1,71 @@
+// SceneTypes: what the GUI knows about each scene type, in one table (the one place a new scene
+// type or a new editable field is added on the GUI side).
+//
+// For each type: a default document (a valid scene in the CLI's JSON format), the fields its scene
+// panel edits (dotted JSON path, label, display unit, kind) and the live plots drawn from its time
+// series columns (SeriesSampler). The widgets are built from these tables, so a new scene family
+// (the 2D compression specimen, the plate and rod) plugs in as rows here, without new widgets.
+//
+// Units: the document always holds SI (the scene format's rule). A field is shown in its display
+// unit: shown = SI * perSi (mm: perSi = 1e3). Converting back divides by perSi, which is exact for
+// decimal input such as 0.5 mm -> 5e-4 m.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <QList>
+#include <QString>
+#include <QStringList>
+
+namespace mca::ui {
+
+using Json = nlohmann::ordered_json;
+
+struct FieldSpec {
+    enum class Kind {
+        Number,  // free text read as a number; anything else is kept as text (and reported)
+        Integer, // the same, for an integer field
+        Choice,  // one of `choices` (JSON strings)
+        Material // a material name: a preset or a key of the scene's "materials"
+    };
+    QString path;    // "chain.driven_velocity"
+    QString label;   // "Driven velocity"
+    Kind kind = Kind::Number;
+    QString unit;    // display unit, "" when dimensionless
+    double perSi = 1.0;
+    QStringList choices;
+    QString help;    // tooltip: what the field means
+};
+
+struct PlotSpec {
+    QString title;
+    QString xColumn;            // a SeriesSampler column
+    QStringList yColumns;
+    QString xLabel, yLabel;     // axis titles with their display units
+    double xPerSi = 1.0, yPerSi = 1.0;
+};
+
+struct SceneTypeUi {
+    QString type;   // the scene file's "type"
+    QString title;  // for menus
+    QString defaultDocumentText;
+    QList<FieldSpec> fields;
+    QList<PlotSpec> plots;
+
+    Json defaultDocument() const { return Json::parse(defaultDocumentText.toStdString()); }
+};
+
+const QList<SceneTypeUi>& sceneTypes();
+// The entry of a type; the first (default) entry when the type is unknown.
+const SceneTypeUi& sceneTypeUi(const QString& type);
+
+// The material fields of the material editor (the same for every scene type), relative to
+// "materials.<name>.".
+const QList<FieldSpec>& materialFieldSpecs();
+
+// Text <-> JSON value of a field, in its display unit: "0.5" (mm) -> 5e-4; "abc" -> "abc" (kept,
+// so the scene's own validation names it); "" -> null (the field is removed: default or missing).
+Json parseFieldText(const FieldSpec& spec, const QString& text);
+QString fieldText(const FieldSpec& spec, const Json& value);
+
+} // namespace mca::ui

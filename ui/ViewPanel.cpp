@@ -1,0 +1,215 @@
+// ViewPanel: controls, the snapshot-to-layer update, and the hover readout.
+#include "ViewPanel.hpp"
+
+#include "VtkView.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace mca::ui {
+
+ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    auto* controls = new QHBoxLayout;
+    controls->setContentsMargins(4, 2, 4, 2);
+    fieldCombo_ = new QComboBox(this);
+    fieldCombo_->setObjectName("fieldCombo");
+    for (std::size_t k = 0; k < kFieldCount; ++k) {
+        const FieldInfo& info = fieldInfo(static_cast<Field>(k));
+        fieldCombo_->addItem(info.label, static_cast<int>(k));
+    }
+    fieldCombo_->setCurrentIndex(static_cast<int>(field_));
+    connect(fieldCombo_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        if (index >= 0) setField(static_cast<Field>(fieldCombo_->itemData(index).toInt()));
+    });
+    controls->addWidget(new QLabel(tr("Colour by"), this));
+    controls->addWidget(fieldCombo_);
+    autoRange_ = new QCheckBox(tr("automatic range"), this);
+    autoRange_->setObjectName("autoRange");
+    autoRange_->setChecked(true);
+    min_ = new QLineEdit(this);
+    min_->setObjectName("rangeMin");
+    max_ = new QLineEdit(this);
+    max_->setObjectName("rangeMax");
+    for (QLineEdit* e : {min_, max_}) {
+        e->setMaximumWidth(110);
+        e->setEnabled(false);
+        connect(e, &QLineEdit::editingFinished, this, &ViewPanel::rerender);
+    }
+    min_->setPlaceholderText(tr("min"));
+    max_->setPlaceholderText(tr("max"));
+    connect(autoRange_, &QCheckBox::toggled, this, [this](bool automatic) {
+        min_->setEnabled(!automatic);
+        max_->setEnabled(!automatic);
+        if (!automatic && min_->text().isEmpty() && !layer_->empty()) { // start from what is shown
+            min_->setText(QString::number(layer_->rangeMin(), 'g', 4));
+            max_->setText(QString::number(layer_->rangeMax(), 'g', 4));
+        }
+        rerender();
+    });
+    unit_ = new QLabel(this);
+    controls->addWidget(autoRange_);
+    controls->addWidget(min_);
+    controls->addWidget(max_);
+    controls->addWidget(unit_);
+    auto* fit = new QPushButton(tr("Fit"), this);
+    fit->setObjectName("fitView");
+    fit->setToolTip(tr("Show every automaton, and follow them"));
+    connect(fit, &QPushButton::clicked, this, &ViewPanel::fitToAutomata);
+    controls->addWidget(fit);
+    controls->addStretch(1);
+    layout->addLayout(controls);
+
+    view_ = new VtkView(this);
+    view_->setObjectName("vtkView");
+    layer_ = std::make_unique<AutomataLayer>(view_->renderer());
+    layout->addWidget(view_, 1);
+    readout_ = new QLabel(this);
+    readout_->setObjectName("hoverReadout");
+    readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    readout_->setMinimumHeight(readout_->fontMetrics().height() + 4);
+    layout->addWidget(readout_);
+
+    connect(view_, &VtkView::aboutToRender, this, [this](int w, int h) {
+        if (follow_) layer_->fitCamera(w, h);
+        layer_->updateAnnotations(w, h);
+    });
+    connect(view_, &VtkView::cameraMoved, this, [this] { follow_ = false; });
+    connect(view_, &VtkView::pointerMoved, this, &ViewPanel::hover);
+    connect(view_, &VtkView::pointerLeft, this, [this] {
+        pointerInside_ = false;
+        readout_->clear();
+    });
+    unit_->setText(fieldInfo(field_).unit);
+}
+
+ViewPanel::~ViewPanel() = default;
+
+void ViewPanel::setField(Field f) {
+    if (f == field_) return;
+    field_ = f;
+    const int index = fieldCombo_->findData(static_cast<int>(f));
+    if (index != fieldCombo_->currentIndex()) fieldCombo_->setCurrentIndex(index);
+    unit_->setText(fieldInfo(f).unit);
+    // A fixed range belongs to one field.
+    min_->clear();
+    max_->clear();
+    autoRange_->setChecked(true);
+    emit fieldChanged(f);
+    rerender();
+}
+
+ColourRange ViewPanel::range() const {
+    ColourRange r;
+    bool okMin = false, okMax = false;
+    const double lo = min_->text().toDouble(&okMin), hi = max_->text().toDouble(&okMax);
+    // A fixed range needs two numbers, min < max; until then the range stays automatic.
+    r.automatic = autoRange_->isChecked() || !okMin || !okMax || !(hi > lo);
+    if (!r.automatic) {
+        r.min = lo;
+        r.max = hi;
+    }
+    return r;
+}
+
+FieldMask ViewPanel::fieldMask() const { return FieldMask::all(); }
+
+void ViewPanel::showSnapshot(const Snapshot* s) {
+    snapshot_ = s;
+    if (!s) return;
+    layer_->setSnapshot(*s, field_, range());
+    updateFieldList();
+    if (pointerInside_) hover(pointerX_, pointerY_);
+    view_->update(); // one paintGL, one Render, for this snapshot
+}
+
+void ViewPanel::rerender() {
+    const bool bad = !autoRange_->isChecked() && range().automatic;
+    for (QLineEdit* e : {min_, max_}) e->setStyleSheet(bad ? "border: 2px solid #d33;" : "");
+    min_->setToolTip(bad ? tr("A fixed range needs two numbers, min < max (SI units)") : QString());
+    if (snapshot_) showSnapshot(snapshot_);
+}
+
+void ViewPanel::clear() {
+    snapshot_ = nullptr;
+    Snapshot empty;
+    layer_->setSnapshot(empty, field_, range());
+    readout_->clear();
+    fitToAutomata();
+    view_->update();
+}
+
+void ViewPanel::fitToAutomata() {
+    follow_ = true;
+    view_->update();
+}
+
+// Fields the snapshot does not have for this scene are marked in the list (still selectable:
+// they show as zeros, and the time label says so).
+void ViewPanel::updateFieldList() {
+    if (!snapshot_) return;
+    for (int i = 0; i < fieldCombo_->count(); ++i) {
+        const auto f = static_cast<Field>(fieldCombo_->itemData(i).toInt());
+        const QString label = fieldInfo(f).label;
+        const QString text = snapshot_->isAvailable(f) || !snapshot_->hasField(f)
+                                 ? label
+                                 : label + tr(" (not in this scene)");
+        if (fieldCombo_->itemText(i) != text) fieldCombo_->setItemText(i, text);
+    }
+}
+
+int ViewPanel::automatonAt(double x, double y) const {
+    if (!snapshot_) return -1;
+    const Snapshot& s = *snapshot_;
+    int best = -1;
+    double bestD2 = 0.0;
+    for (std::size_t k = 0; k < s.automata(); ++k) {
+        const double dx = s.x[k] - x, dy = s.y[k] - y, r = s.radius[k];
+        const double d2 = dx * dx + dy * dy;
+        if (d2 <= r * r && (best < 0 || d2 < bestD2)) {
+            best = static_cast<int>(k);
+            bestD2 = d2;
+        }
+    }
+    return best;
+}
+
+QString ViewPanel::readout(int k) const {
+    if (!snapshot_ || k < 0 || static_cast<std::size_t>(k) >= snapshot_->automata()) return {};
+    const Snapshot& s = *snapshot_;
+    QString text = tr("automaton %1: x = %2, y = %3")
+                       .arg(k)
+                       .arg(formatLength(s.x[static_cast<std::size_t>(k)]),
+                            formatLength(s.y[static_cast<std::size_t>(k)]));
+    for (std::size_t f = 0; f < kFieldCount; ++f) {
+        const auto field = static_cast<Field>(f);
+        if (!s.hasField(field) || !s.isAvailable(field)) continue;
+        const double v = s.field(field)[static_cast<std::size_t>(k)];
+        const DisplayUnit u = displayUnitFor(field, std::abs(v));
+        text += QString("   %1 %2%3").arg(fieldInfo(field).label)
+                    .arg(v * u.scale, 0, 'g', 4)
+                    .arg(u.label.isEmpty() ? QString() : " " + u.label);
+    }
+    return text;
+}
+
+void ViewPanel::hover(double x, double y) {
+    pointerInside_ = true;
+    pointerX_ = x;
+    pointerY_ = y;
+    const int k = automatonAt(x, y);
+    readout_->setText(k >= 0 ? readout(k)
+                             : tr("x = %1, y = %2").arg(formatLength(x), formatLength(y)));
+}
+
+QString ViewPanel::hoverText() const { return readout_->text(); }
+
+} // namespace mca::ui

@@ -1,0 +1,83 @@
+// ViewPanel: the live view of the automata (VtkView + AutomataLayer), with its controls: the field
+// to colour by, the colour range (automatic, or fixed between two values) and a readout of the
+// automaton under the pointer (its index, position and every field the snapshot carries).
+//
+// showSnapshot() copies the snapshot into the layer's arrays and schedules one repaint: one render
+// per new snapshot, on the GUI thread. The camera follows the automata (fitted before each frame)
+// until the user pans or zooms; "Fit" goes back to following.
+//
+// The panel keeps a pointer to the snapshot last shown (RunController's, valid until its next
+// tick); clear() must be called before that run is discarded.
+//
+// Object names: "fieldCombo", "autoRange", "rangeMin", "rangeMax", "fitView", "hoverReadout",
+// "vtkView".
+#pragma once
+
+#include "AutomataLayer.hpp"
+
+#include "mca/Snapshot.hpp"
+
+#include <QWidget>
+
+#include <memory>
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+
+namespace mca::ui {
+
+class VtkView;
+
+class ViewPanel : public QWidget {
+    Q_OBJECT
+
+public:
+    explicit ViewPanel(QWidget* parent = nullptr);
+    ~ViewPanel() override;
+
+    VtkView* view() const { return view_; }
+    const AutomataLayer& layer() const { return *layer_; }
+    Field field() const { return field_; }
+    void setField(Field f);
+    ColourRange range() const;
+    // The fields the live view needs from the solver: the coloured one (the readout shows what
+    // the snapshot carries).
+    FieldMask fieldMask() const;
+
+    void showSnapshot(const Snapshot* s);
+    void clear();
+    // Follow the automata again (after a new run, or the Fit button).
+    void fitToAutomata();
+
+    // The automaton whose disc contains world point (x, y), m, or -1.
+    int automatonAt(double x, double y) const;
+    // The readout text for automaton k of the current snapshot.
+    QString readout(int k) const;
+    QString hoverText() const;
+
+signals:
+    void fieldChanged(mca::Field f);
+
+private:
+    void hover(double x, double y);
+    void rerender();
+    void updateFieldList();
+
+    VtkView* view_ = nullptr;
+    std::unique_ptr<AutomataLayer> layer_;
+    QComboBox* fieldCombo_ = nullptr;
+    QCheckBox* autoRange_ = nullptr;
+    QLineEdit* min_ = nullptr;
+    QLineEdit* max_ = nullptr;
+    QLabel* unit_ = nullptr;
+    QLabel* readout_ = nullptr;
+    const Snapshot* snapshot_ = nullptr;
+    Field field_ = Field::Pressure;
+    bool follow_ = true;
+    bool pointerInside_ = false;
+    double pointerX_ = 0.0, pointerY_ = 0.0;
+};
+
+} // namespace mca::ui

@@ -6,9 +6,11 @@ install(TARGETS mca RUNTIME DESTINATION bin)
 install(DIRECTORY ${MCA_RESOURCE_DIR}/scenes DESTINATION share/mca-studio)
 
 # `mca-studio` (the GUI and its batch picture mode) links mca_ui, which alone links VTK.
+if(MCA_BUILD_GUI)
 add_executable(mca-studio mca_studio_main.cpp)
 target_link_libraries(mca-studio PRIVATE mca_ui)
 target_compile_definitions(mca-studio PRIVATE MCA_VERSION="${PROJECT_VERSION}")
 vtk_module_autoinit(TARGETS mca-studio MODULES ${MCA_VTK_LIBRARIES})
 mca_set_warnings(mca-studio)
 install(TARGETS mca-studio RUNTIME DESTINATION bin)
+endif()

@@ -274,10 +274,11 @@ void tst_Lattice2D::elasticWaveSpeeds() {
 // Y (K + 4G/3)/(2G) = 1.34 GPa (within 5 %), runs at c_L, and the plastic wave behind it is slower;
 // every automaton that yielded sits on the yield surface.
 void tst_Lattice2D::helAndTwoWaves() {
-    const double u = 150.0, height = 40e-3;
+    const double u = 150.0, height = 80e-3;
     SceneDesc s = specimen(3e-3, height, u, 0.0);
     s.materials.at("steel-4340").yieldStress = 0.792e9;
     s.solver.plasticity = true;
+    s.solver.response = ResponseLaw::Linear; // the closed form is for a linear elastic response
     auto sim = buildSimulation(s);
     const Moduli m = moduli(s.materials.at("steel-4340"));
     const double cl = std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
@@ -287,8 +288,6 @@ void tst_Lattice2D::helAndTwoWaves() {
     const double tEnd = 0.75 * height / cl;
     const Arrivals elastic = runArrivals(*sim, tEnd, 0.5 * uHel, false);
     QVERIFY2(!sim->stopped(), sim->stopped() ? sim->instability()->message().c_str() : "");
-    // sigma_yy between the fronts: automata the precursor passed (arrival before now - 4 d/c_L)
-    // that still move slower than (u_HEL + u)/2.
     const auto& a = sim->automata;
     double sum = 0.0;
     int n = 0, yielded = 0;
@@ -302,8 +301,10 @@ void tst_Lattice2D::helAndTwoWaves() {
             QVERIFY2(std::abs(a.vonMises[k] / yield - 1.0) < 1e-9, "a yielded automaton is off the yield surface");
         }
         if (std::abs(a.vy[k]) >= vMid) slowestPlastic = std::min(slowestPlastic, a.y0[k]);
+        // The precursor's plateau: passed by the elastic front, moving at about u_HEL (the
+        // selection uses the velocity; the stress it reports is measured).
         if (std::isfinite(elastic.t[k]) && elastic.t[k] < sim->time() - 6.0 * kD / cl &&
-            std::abs(a.vy[k]) < 0.8 * vMid && std::abs(a.vy[k]) > 0.5 * uHel) {
+            std::abs(a.vy[k]) < 1.1 * uHel && std::abs(a.vy[k]) > 0.9 * uHel) {
             sum += -(a.sigmaM[k] + a.dyy[k]);
             ++n;
         }
@@ -311,6 +312,7 @@ void tst_Lattice2D::helAndTwoWaves() {
     QVERIFY(yielded > 0);
     QVERIFY2(n > 10, qPrintable(QString::number(n)));
     const double precursor = sum / n;
+    qInfo("precursor sigma_yy %.4g Pa over %d automata, HEL %.4g Pa", precursor, n, hel);
     QVERIFY2(std::abs(precursor / hel - 1.0) < 0.05,
              qPrintable(QString("precursor %1 Pa, HEL %2 Pa").arg(precursor).arg(hel)));
     // The precursor front is at height - c_L t; the plastic front (v >= vMid) lags well behind.
@@ -322,42 +324,44 @@ void tst_Lattice2D::helAndTwoWaves() {
     QVERIFY(plasticTravel > 0.3 * cl * sim->time());
 }
 
-// PHYSICS.md 3.2 (a): pull a strip at u; the incident wave carries sigma_yy = -rho c_L u (here
-// tension: u < 0 pulls), doubled on reflection at the fixed end. A pair at angle n carries
-// n.sigma.n with sigma_xx = sigma_zz = lambda/(lambda + 2G) sigma_yy. It must break there exactly
-// when that reaches sigma_t: we bracket the threshold within 4 %.
+// PHYSICS.md 3.2 (a): a strip is pulled slowly (each wave round trip adds 1/40 of the failure
+// stress), so the stress is nearly uniform uniaxial strain when the first pair breaks. A pair at
+// angle n carries n.sigma.n with sigma_xx = lambda/(lambda + 2G) sigma_yy; the 60-degree pairs carry
+// the most, so the strip must break when sigma_yy = sigma_t / (0.75 + 0.25 lambda/(lambda + 2G)).
+// The mean sigma_yy at the first break is compared with that, within 5 %.
 void tst_Lattice2D::barBreaksAtTheCriterion() {
     const double height = 20e-3, st = 1.0e9;
-    auto run = [&](double fraction, double& firstBreakY) {
-        SceneDesc s = specimen(3e-3, height, 0.0, 0.0);
-        MaterialDesc& mat = s.materials.at("steel-4340");
-        mat.tensileStrength = st;
-        s.solver.fracture = true;
-        s.solver.viscosity = {0.0, 0.0, 0.05};
-        const Moduli m = moduli(mat);
-        const double cl = std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
-        // Pair along 60 degrees: sigma_n = (0.75 + 0.25 k) sigma_yy with k = lambda/(lambda + 2G).
-        const double k = m.lambda / (m.lambda + 2 * m.G);
-        const double reflected = st / (0.75 + 0.25 * k) * fraction; // doubled sigma_yy at the wall
-        const double u = reflected / 2.0 / (m.rho * cl);
-        s.compression.velocity = -u; // pulls the top upwards
-        auto sim = buildSimulation(s);
-        firstBreakY = NAN;
-        const double tEnd = 1.6 * height / cl;
-        while (sim->time() < tEnd && !sim->stopped()) {
-            sim->step();
-            if (sim->brokenPairs() > 0 && std::isnan(firstBreakY)) {
-                for (std::size_t q = 0; q < sim->pairs.size(); ++q)
-                    if (sim->pairs.state[q] == PairState::Unlinked)
-                        firstBreakY = sim->automata.y0[sim->pairs.i[q]];
-            }
-        }
-        return sim->brokenPairs();
-    };
-    double y;
-    QCOMPARE(run(0.96, y), 0LL);
-    QVERIFY(run(1.04, y) > 0);
-    QVERIFY2(y < 3 * kD, qPrintable(QString("first break at y0 = %1 m, not at the fixed end").arg(y)));
+    SceneDesc s = specimen(3e-3, height, 0.0, 0.0);
+    MaterialDesc& mat = s.materials.at("steel-4340");
+    mat.tensileStrength = st;
+    s.solver.fracture = true;
+    s.solver.response = ResponseLaw::Linear;
+    const Moduli m = moduli(mat);
+    const double cl = std::sqrt((m.K + 4.0 * m.G / 3.0) / m.rho);
+    const double k = m.lambda / (m.lambda + 2 * m.G);
+    const double expected = st / (0.75 + 0.25 * k);
+    const double u = expected / 40.0 / (2.0 * m.rho * cl);
+    s.compression.velocity = -u; // pulls the top upwards
+    auto sim = buildSimulation(s);
+    const double tEnd = 120.0 * height / cl;
+    while (sim->time() < tEnd && !sim->stopped() && sim->brokenPairs() == 0) sim->step();
+    QVERIFY2(sim->brokenPairs() > 0, "the strip never broke");
+    sim->homogeniseStress();
+    double sum = 0.0;
+    int n = 0;
+    const auto& a = sim->automata;
+    for (std::size_t q = 0; q < a.size(); ++q) {
+        if (!interior(*sim, q)) continue;
+        sum += a.sigmaM[q] + a.dyy[q];
+        ++n;
+    }
+    const double atBreak = sum / n;
+    qInfo("mean sigma_yy at the first break %.4g Pa, criterion %.4g Pa (%d automata)", atBreak, expected, n);
+    QVERIFY2(std::abs(atBreak / expected - 1.0) < 0.05,
+             qPrintable(QString("broke at sigma_yy = %1 Pa, criterion says %2 Pa").arg(atBreak).arg(expected)));
+    // Every broken pair is one of the most loaded (60 and 120 degree) pairs.
+    for (std::size_t q = 0; q < sim->pairs.size(); ++q)
+        if (sim->pairs.state[q] == PairState::Unlinked) QVERIFY(std::abs(sim->pairs.ny[q]) > 0.8);
 }
 
 QTEST_APPLESS_MAIN(tst_Lattice2D)

@@ -110,7 +110,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
         a.body[k] = body;
     }
 
-    // Neighbours at distance d by a cell grid of cell size >= d; along a periodic x the cells
+    // Neighbours at distance d by a cell grid of cell size > d; along a periodic x the cells
     // divide the period exactly and wrap (with fewer than 3 of them, every pair is checked).
     Pairs& p = sim.pairs;
     const double tol = 1e-6 * d;
@@ -127,18 +127,20 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
         xmin = std::min(xmin, q.x);
         ymin = std::min(ymin, q.y);
     }
-    const std::int64_t ncx = period > 0 ? static_cast<std::int64_t>(std::floor(period / d)) : 0;
+    // Cells a little larger than d, so that neighbours at exactly d are never two cells apart.
+    const double cell = 1.01 * d;
+    const std::int64_t ncx = period > 0 ? static_cast<std::int64_t>(std::floor(period / cell)) : 0;
     if (period > 0 && ncx < 3) {
         for (std::size_t c = 0; c < pts.size(); ++c)
             for (std::size_t o = c + 1; o < pts.size(); ++o) tryPair(c, o);
         return {first, pts.size()};
     }
-    const double cellW = period > 0 ? period / static_cast<double>(ncx) : d;
+    const double cellW = period > 0 ? period / static_cast<double>(ncx) : cell;
     auto cellX = [&](double x) {
         auto cx = static_cast<std::int64_t>(std::floor((x - xmin) / cellW));
         return period > 0 ? ((cx % ncx) + ncx) % ncx : cx;
     };
-    auto cellY = [&](double y) { return static_cast<std::int64_t>(std::floor((y - ymin) / d)); };
+    auto cellY = [&](double y) { return static_cast<std::int64_t>(std::floor((y - ymin) / cell)); };
     std::unordered_map<std::int64_t, std::vector<std::int32_t>> grid;
     auto cellKey = [](std::int64_t cx, std::int64_t cy) { return cx * 1000003LL + cy; };
     for (std::size_t c = 0; c < pts.size(); ++c)

@@ -247,10 +247,11 @@ void Simulation::stagePairKinematics2D() {
         const double Gj = materials[a.material[j]].shearModulus;
         const double ai = p.q0i[k], aj = p.q0j[k];
         // Mismatch of the known (lagged) parts of the two sides' central forces.
-        const double R = config.manyBody
-                             ? (a.sigmaM[j] + p.sJ[k] - 2.0 * Gj * a.dEpsV[j] * kThird) -
-                                   (a.sigmaM[i] + p.sI[k] - 2.0 * Gi * a.dEpsV[i] * kThird)
-                             : p.sJ[k] - p.sI[k];
+        const double R = config.splitRelaxation *
+                         (config.manyBody
+                              ? (a.sigmaM[j] + p.sJ[k] - 2.0 * Gj * a.dEpsV[j] * kThird) -
+                                    (a.sigmaM[i] + p.sI[k] - 2.0 * Gi * a.dEpsV[i] * kThird)
+                              : p.sJ[k] - p.sI[k]);
         const double den = 2.0 * Gi * aj + 2.0 * Gj * ai;
         const double dEi = (2.0 * Gj * dh + aj * R) / den;
         const double dEj = (2.0 * Gi * dh - ai * R) / den;
@@ -258,7 +259,7 @@ void Simulation::stagePairKinematics2D() {
         p.dEpsJ[k] = dEj;
         p.qi[k] += ai * dEi;
         p.qj[k] += aj * dEj;
-        const double Rt = p.tauJ[k] - p.tauI[k];
+        const double Rt = config.splitRelaxation * (p.tauJ[k] - p.tauI[k]);
         const double qi = p.qi[k], qj = p.qj[k];
         const double denT = 2.0 * Gi * qj + 2.0 * Gj * qi;
         p.dGamI[k] = (2.0 * Gj * dl + qj * Rt) / denT;

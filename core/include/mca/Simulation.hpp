@@ -84,6 +84,9 @@ public:
         double friction = 0.1;           // Coulomb mu of unlinked pairs
         double contactSkin = 0.2;        // cell-list skin, in d0
         double edgeDamping = 0.1;        // kappa of damped edges, per step
+        // Fraction of the lagged side mismatch R fed back into the split of PHYSICS.md 2.2
+        // (1 = the full closed form; see docs/physics-notes.md for why the default is 0).
+        double splitRelaxation = 0.0;
     };
 
     Automata automata;

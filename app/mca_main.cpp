@@ -122,8 +122,20 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
     auto num = [&](const char* key) {
         return s[key].is_number() ? s[key].get<double>() : NAN;
     };
-    std::printf("  wave_speed %.6g m/s, first_plateau_stress %.6g Pa, stair_period %.6g s\n",
-                num("wave_speed"), num("first_plateau_stress"), num("stair_period"));
+    // The scene type's key results, as they are named in summary.json.
+    const char* keys[] = {"wave_speed", "first_plateau_stress", "stair_period", "driven_end_stress",
+                          "velocity_drop_ratio", "length_loss_ratio", "residual_velocity",
+                          "residual_length", "max_lateral_deflection", "entry_lip_height",
+                          "exit_lip_height", "energy_balance_error"};
+    std::string line;
+    for (const char* k : keys) {
+        if (!s.contains(k)) continue;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s%s %.6g", line.empty() ? "  " : ", ", k, num(k));
+        line += buf;
+    }
+    if (s.contains("perforated")) line += s["perforated"].get<bool>() ? ", perforated" : ", not perforated";
+    std::printf("%s\n", line.c_str());
     if (!out.empty()) std::printf("  results in %s\n", out.c_str());
     return kExitOk;
 }

@@ -14,6 +14,7 @@ add_library(mca_core
   src/SceneBuilder2D.cpp
   src/SceneBuilder.cpp
   src/ChainProbe.cpp
+  src/PenetrationProbe.cpp
   src/Run.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedResources.cpp
 )

@@ -28,23 +28,22 @@ mca_add_test(tst_Cli LABEL core)
 add_dependencies(tst_Cli mca)
 mca_add_test(tst_SolverRunner LABEL core)
 
-if(MCA_BUILD_GUI)
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (DESIGN.md traps: a shown QOpenGLWidget crashes Qt 6.4 under the
 # offscreen platform, and VTK needs an X display even to render offscreen).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
-find_program(MCA_XVFB_RUN xvfb-run REQUIRED)
-add_executable(tst_Gui tst_Gui.cpp)
-target_link_libraries(tst_Gui PRIVATE mca_ui Qt6::Widgets Qt6::Test)
-target_compile_definitions(tst_Gui PRIVATE
-  MCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MCA_STUDIO_PATH="$<TARGET_FILE:mca-studio>")
-vtk_module_autoinit(TARGETS tst_Gui MODULES ${MCA_VTK_LIBRARIES})
-mca_set_warnings(tst_Gui)
-add_dependencies(tst_Gui mca-studio)
-add_test(NAME tst_Gui
-         COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Gui>)
-set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240
-                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
-
+if(MCA_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
+  find_program(MCA_XVFB_RUN xvfb-run REQUIRED)
+  add_executable(tst_Gui tst_Gui.cpp)
+  target_link_libraries(tst_Gui PRIVATE mca_ui Qt6::Widgets Qt6::Test)
+  target_compile_definitions(tst_Gui PRIVATE
+    MCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MCA_STUDIO_PATH="$<TARGET_FILE:mca-studio>")
+  vtk_module_autoinit(TARGETS tst_Gui MODULES ${MCA_VTK_LIBRARIES})
+  mca_set_warnings(tst_Gui)
+  add_dependencies(tst_Gui mca-studio)
+  add_test(NAME tst_Gui
+           COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Gui>)
+  set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 endif()

@@ -207,7 +207,7 @@ const std::vector<ObjectKeys> kAcceptedKeys = {
     {"solver",
      {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
       "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
-      "contact_skin", "seed", "capped_tangent_ratio", "max_steps"}},
+      "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps"}},
     {"solver.viscosity", {"quadratic", "linear", "shear"}},
     {"output", {"history_interval", "profile_times"}},
 };

@@ -44,6 +44,7 @@ class tst_SolverRunner : public QObject {
 private slots:
     void fieldMetadata();
     void fillSnapshotCopiesTheChain();
+    void fillSnapshotCopiesA2DScene();
     void snapshotsArriveWithIncreasingTime();
     void pauseResumeAndSingleStep();
     void stopEndsTheRunEarly();
@@ -104,6 +105,30 @@ void tst_SolverRunner::fillSnapshotCopiesTheChain() {
         QCOMPARE(s.radius[k], static_cast<float>(0.25e-3));
     }
     QVERIFY2(loaded, "the wave has not compressed any automaton: the check above is vacuous");
+    QCOMPARE(s.bodyNames, std::vector<std::string>{"chain"});
+    QCOMPARE(s.materialNames, std::vector<std::string>{"steel"});
+}
+
+// A 2D scene: pressure is the automaton's own mean stress, von Mises and plastic strain come from
+// the plasticity stage, damage from the broken pairs; all are flagged available.
+void tst_SolverRunner::fillSnapshotCopiesA2DScene() {
+    const SceneDesc scene = loadScene(MCA_SOURCE_DIR "/resources/scenes/compression.json");
+    auto sim = buildSimulation(scene);
+    for (int k = 0; k < 200; ++k) sim->step();
+    QVERIFY(!sim->stopped());
+    Snapshot s;
+    fillSnapshot(*sim, s, FieldMask::all());
+    for (std::size_t f = 0; f < kFieldCount; ++f)
+        QVERIFY2(s.available[f], fieldInfo(static_cast<Field>(f)).name);
+    bool loaded = false;
+    for (std::size_t k = 0; k < s.automata(); ++k) {
+        QCOMPARE(s.field(Field::Pressure)[k], static_cast<float>(-sim->automata.sigmaM[k]));
+        QCOMPARE(s.field(Field::VonMises)[k], static_cast<float>(sim->automata.vonMises[k]));
+        QCOMPARE(s.y[k], static_cast<float>(sim->automata.y[k]));
+        loaded = loaded || s.field(Field::Pressure)[k] > 1e8f;
+    }
+    QVERIFY(loaded);
+    QCOMPARE(s.bodyNames.size(), sim->bodyNames.size());
 }
 
 void tst_SolverRunner::snapshotsArriveWithIncreasingTime() {

@@ -2,6 +2,7 @@
 #include "mca/Run.hpp"
 
 #include "mca/ChainProbe.hpp"
+#include "mca/PenetrationProbe.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 
 namespace mca {
 
@@ -19,7 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kResultFiles[] = {"summary.json", "history.csv", "profiles.csv", "scene.json"};
+constexpr const char* kResultFiles[] = {"summary.json", "history.csv", "profiles.csv", "automata.csv",
+                                        "scene.json"};
 
 // A text file written under NAME.partial and renamed to NAME by commit(): a file with its final
 // name is always complete.
@@ -84,6 +87,213 @@ double chainAutomatonPressure(const Simulation& sim, std::size_t k) {
     return cnt ? -sum / cnt : 0.0;
 }
 
+
+// What one scene type records and reports: its history columns (after time_s, step, dt_s), what it
+// watches every step, and its summary fields. The run loop below is the same for every scene.
+class Scenario {
+public:
+    virtual ~Scenario() = default;
+    virtual std::string historyHeader() const = 0;
+    virtual void writeHistory(std::FILE* f, const Simulation& sim) = 0;
+    virtual void everyStep(const Simulation&) {}
+    virtual void summarize(nlohmann::json& s, const Simulation& sim) = 0;
+    virtual void writeProfile(std::FILE*, const Simulation&) {}
+    virtual const char* profileHeader() const { return nullptr; }
+};
+
+// Energy columns shared by every scene.
+constexpr const char* kEnergyHeader =
+    "kinetic_energy_J,elastic_energy_J,dissipated_energy_J,boundary_work_J,energy_balance_error";
+
+void writeEnergy(std::FILE* f, const Simulation& sim) {
+    const EnergyBalance e = sim.energy();
+    std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.6g", e.kinetic, e.elastic, e.dissipated(),
+                 e.boundaryWork, e.relativeError());
+}
+
+void summarizeEnergy(nlohmann::json& s, const Simulation& sim) {
+    const EnergyBalance e = sim.energy();
+    s["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
+                   {"viscous_dissipation", e.viscous}, {"plastic_dissipation", e.plastic},
+                   {"fracture_dissipation", e.fracture}, {"edge_damping", e.damping},
+                   {"boundary_work", e.boundaryWork}, {"initial", e.initial}};
+    s["energy_balance_error"] = e.relativeError();
+}
+
+class ChainScenario : public Scenario {
+public:
+    ChainScenario(const SceneDesc& scene, const Simulation& sim, std::int64_t expectedSteps)
+        : length0_(static_cast<double>(scene.chain.automata - 1) * scene.solver.automatonSize),
+          probe_(sim, scene.chain.drivenVelocity, scene.solver.automatonSize, expectedSteps) {}
+    std::string historyHeader() const override {
+        return std::string("driven_end_compressive_stress_Pa,deformation,chain_length_m,") +
+               kEnergyHeader + ",capped_automata";
+    }
+    void writeHistory(std::FILE* f, const Simulation& sim) override {
+        const double length = sim.automata.x.back() - sim.automata.x.front();
+        std::fprintf(f, ",%.9g,%.9g,%.9g", ChainProbe::drivenEndStress(sim),
+                     (length0_ - length) / length0_, length);
+        writeEnergy(f, sim);
+        std::fprintf(f, ",%lld", static_cast<long long>(sim.cappedAutomata()));
+    }
+    void everyStep(const Simulation& sim) override { probe_.record(sim); }
+    void summarize(nlohmann::json& s, const Simulation& sim) override {
+        const ChainMeasures m = probe_.analyse();
+        // Unmeasurable values are NaN, which nlohmann writes as null.
+        s["first_plateau_stress"] = m.firstPlateauStress;
+        s["wave_speed"] = m.waveSpeed;
+        s["stair_period"] = m.stairPeriod;
+        s["stair_levels"] = toJsonArray(m.stairLevels);
+        s["stair_jump_times"] = toJsonArray(m.jumpTimes);
+        s["stair_durations"] = toJsonArray(m.stairDurations);
+        const double length = sim.automata.x.back() - sim.automata.x.front();
+        s["final_deformation"] = (length0_ - length) / length0_;
+    }
+    const char* profileHeader() const override {
+        return "time_s,automaton,x0_m,x_m,velocity_m_s,volumetric_strain,compressive_stress_Pa";
+    }
+    void writeProfile(std::FILE* f, const Simulation& sim) override {
+        for (std::size_t k = 0; k < sim.automata.size(); ++k)
+            std::fprintf(f, "%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n", sim.time(), k,
+                         sim.automata.x0[k], sim.automata.x[k], sim.automata.vx[k],
+                         chainAutomatonStrain(sim, k), chainAutomatonPressure(sim, k));
+    }
+
+private:
+    double length0_;
+    ChainProbe probe_;
+};
+
+// The uniaxial-strain specimen: the stress on the driven layer (force per unit width, positive in
+// compression for normal loading; the shear stress for shear loading) and the deformation.
+class CompressionScenario : public Scenario {
+public:
+    CompressionScenario(const SceneDesc& scene, const Simulation& sim)
+        : shear_(scene.compression.loading == CompressionDesc::Loading::Shear) {
+        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+        for (std::size_t k = 0; k < sim.automata.size(); ++k) {
+            xmin = std::min(xmin, sim.automata.x[k]);
+            xmax = std::max(xmax, sim.automata.x[k]);
+            ymin = std::min(ymin, sim.automata.y[k]);
+            ymax = std::max(ymax, sim.automata.y[k]);
+            if (sim.automata.boundary[k] == Boundary::Driven) driven_.push_back(k);
+        }
+        width_ = sim.config.periodicWidth > 0 ? sim.config.periodicWidth
+                                              : xmax - xmin + scene.solver.automatonSize;
+        height_ = ymax - ymin;
+        y0_ = sim.automata.y[driven_.front()];
+        x0_ = sim.automata.x[driven_.front()];
+    }
+    std::string historyHeader() const override {
+        return std::string(shear_ ? "driven_end_shear_stress_Pa" : "driven_end_compressive_stress_Pa") +
+               ",deformation," + kEnergyHeader + ",capped_automata";
+    }
+    double stress(const Simulation& sim) const {
+        double f = 0.0;
+        for (std::size_t k : driven_) f += shear_ ? -sim.automata.fx[k] : sim.automata.fy[k];
+        return f / width_;
+    }
+    void writeHistory(std::FILE* f, const Simulation& sim) override {
+        const std::size_t k = driven_.front();
+        const double disp = shear_ ? sim.automata.x[k] - x0_ : y0_ - sim.automata.y[k];
+        std::fprintf(f, ",%.9g,%.9g", stress(sim), disp / height_);
+        writeEnergy(f, sim);
+        std::fprintf(f, ",%lld", static_cast<long long>(sim.cappedAutomata()));
+    }
+    void everyStep(const Simulation& sim) override { peak_ = std::max(peak_, stress(sim)); }
+    void summarize(nlohmann::json& s, const Simulation& sim) override {
+        s["driven_end_stress"] = stress(sim);
+        s["peak_driven_end_stress"] = peak_;
+        s["specimen_width"] = width_;
+        s["specimen_height"] = height_;
+        s["plastic_automata"] = std::count_if(sim.automata.epsP.begin(), sim.automata.epsP.end(),
+                                              [](double e) { return e > 0.0; });
+    }
+
+private:
+    bool shear_;
+    std::vector<std::size_t> driven_;
+    double width_ = 0.0, height_ = 0.0, x0_ = 0.0, y0_ = 0.0, peak_ = 0.0;
+};
+
+// The rod and the plates (PenetrationProbe holds the definitions).
+class PenetrationScenario : public Scenario {
+public:
+    PenetrationScenario(const SceneDesc& scene, const Simulation& sim)
+        : probe_(scene, sim), kappa_(scene.penetration.edges.coefficient) {}
+    std::string historyHeader() const override {
+        return std::string("rod_velocity_m_s,rod_length_m,penetration_depth_m,rod_lateral_deflection_m,"
+                           "broken_pairs,contact_pairs,rod_kinetic_energy_J,rod_elastic_energy_J,"
+                           "plate_kinetic_energy_J,plate_elastic_energy_J,") +
+               kEnergyHeader + ",capped_automata";
+    }
+    void writeHistory(std::FILE* f, const Simulation& sim) override {
+        const RodState r = probe_.rodState(sim);
+        probe_.record(sim);
+        std::vector<double> ke, el;
+        sim.energyByBody(ke, el);
+        double plateKe = 0.0, plateEl = 0.0;
+        for (std::size_t b = 0; b < probe_.rodBody(); ++b) {
+            plateKe += ke[b];
+            plateEl += el[b];
+        }
+        std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%lld,%zu,%.9g,%.9g,%.9g,%.9g", r.velocity, r.length,
+                     r.depth, r.deflection, static_cast<long long>(sim.brokenPairs()),
+                     sim.contactPairs(), ke[probe_.rodBody()], el[probe_.rodBody()], plateKe, plateEl);
+        writeEnergy(f, sim);
+        std::fprintf(f, ",%lld", static_cast<long long>(sim.cappedAutomata()));
+    }
+    void summarize(nlohmann::json& s, const Simulation& sim) override {
+        const PenetrationMeasures m = probe_.finish(sim);
+        s["velocity_drop_ratio"] = m.velocityDropRatio;
+        s["length_loss_ratio"] = m.lengthLossRatio;
+        s["perforated"] = m.perforated;
+        s["residual_velocity"] = m.final.velocity;
+        s["residual_length"] = m.final.length;
+        s["initial_length"] = m.initialLength;
+        s["penetration_depth"] = m.final.depth;
+        s["max_lateral_deflection"] = m.maxLateralDeflection;
+        s["entry_lip_height"] = m.entryLipHeight;
+        s["exit_lip_height"] = m.exitLipHeight;
+        s["broken_pairs"] = sim.brokenPairs();
+        s["edge_damping"] = kappa_;
+    }
+    PenetrationProbe& probe() { return probe_; }
+
+private:
+    PenetrationProbe probe_;
+    double kappa_;
+};
+
+// automata.csv: the per-automaton fields of a 2D run's final state (docs/results.md).
+void writeAutomata(const fs::path& path, Simulation& sim) {
+    sim.homogeniseStress();
+    PartialFile f;
+    f.open(path);
+    std::fputs("automaton,body,material,x_m,y_m,vx_m_s,vy_m_s,speed_m_s,pressure_Pa,von_mises_Pa,"
+               "plastic_strain,damage\n",
+               f.get());
+    const auto& a = sim.automata;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const double damage = a.linked0[k] ? double(a.broken[k]) / a.linked0[k] : 0.0;
+        std::fprintf(f.get(), "%zu,%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.4g\n", k,
+                     sim.bodyNames[a.body[k]].c_str(), sim.materials[a.material[k]].name.c_str(),
+                     a.x[k], a.y[k], a.vx[k], a.vy[k], std::hypot(a.vx[k], a.vy[k]), -a.sigmaM[k],
+                     a.vonMises[k], a.epsP[k], damage);
+    }
+    f.commit();
+}
+
+std::unique_ptr<Scenario> makeScenario(const SceneDesc& scene, const Simulation& sim,
+                                       std::int64_t expectedSteps) {
+    switch (scene.type) {
+    case SceneType::Chain: return std::make_unique<ChainScenario>(scene, sim, expectedSteps);
+    case SceneType::Compression: return std::make_unique<CompressionScenario>(scene, sim);
+    case SceneType::Penetration: return std::make_unique<PenetrationScenario>(scene, sim);
+    }
+    return nullptr;
+}
+
 } // namespace
 
 void prepareOutputDir(const std::string& outDir, bool overwrite) {
@@ -124,42 +334,24 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     const bool files = !options.outDir.empty();
     if (files) writeWholeFile(dir / "scene.json", sceneToJson(scene));
 
-    const auto& chain = scene.chain;
-    const double d = scene.solver.automatonSize;
-    const double length0 = static_cast<double>(chain.automata - 1) * d;
-    ChainProbe probe(*sim, chain.drivenVelocity, d, static_cast<std::int64_t>(estimatedSteps));
+    auto scenario = makeScenario(scene, *sim, static_cast<std::int64_t>(estimatedSteps));
 
     PartialFile history, profiles;
     std::int64_t lastRowStep = -1;
     auto writeHistoryRow = [&] {
         if (!history.isOpen() || lastRowStep == sim->steps()) return;
         lastRowStep = sim->steps();
-        const EnergyBalance e = sim->energy();
-        const double length = sim->automata.x.back() - sim->automata.x.front();
-        std::fprintf(history.get(), "%.9g,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%lld\n",
-                     sim->time(), static_cast<long long>(sim->steps()), sim->dt(),
-                     ChainProbe::drivenEndStress(*sim), (length0 - length) / length0, length,
-                     e.kinetic, e.elastic, e.viscous, e.boundaryWork, e.relativeError(),
-                     static_cast<long long>(sim->cappedAutomata()));
-    };
-    auto writeProfile = [&] {
-        if (!profiles.isOpen()) return;
-        for (std::size_t k = 0; k < sim->automata.size(); ++k)
-            std::fprintf(profiles.get(), "%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n", sim->time(), k,
-                         sim->automata.x0[k], sim->automata.x[k], sim->automata.vx[k],
-                         chainAutomatonStrain(*sim, k), chainAutomatonPressure(*sim, k));
+        std::fprintf(history.get(), "%.9g,%lld,%.9g", sim->time(),
+                     static_cast<long long>(sim->steps()), sim->dt());
+        scenario->writeHistory(history.get(), *sim);
+        std::fputc('\n', history.get());
     };
     if (files) {
         history.open(dir / "history.csv");
-        std::fputs("time_s,step,dt_s,driven_end_compressive_stress_Pa,deformation,chain_length_m,"
-                   "kinetic_energy_J,elastic_energy_J,viscous_dissipation_J,boundary_work_J,"
-                   "energy_balance_error,capped_automata\n",
-                   history.get());
-        if (!scene.output.profileTimes.empty()) {
+        std::fprintf(history.get(), "time_s,step,dt_s,%s\n", scenario->historyHeader().c_str());
+        if (!scene.output.profileTimes.empty() && scenario->profileHeader()) {
             profiles.open(dir / "profiles.csv");
-            std::fputs("time_s,automaton,x0_m,x_m,velocity_m_s,volumetric_strain,"
-                       "compressive_stress_Pa\n",
-                       profiles.get());
+            std::fprintf(profiles.get(), "%s\n", scenario->profileHeader());
         }
     }
     std::vector<double> profileTimes = scene.output.profileTimes;
@@ -167,7 +359,7 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     std::size_t nextProfile = 0;
     auto profilesDue = [&] {
         while (nextProfile < profileTimes.size() && sim->time() >= profileTimes[nextProfile]) {
-            writeProfile();
+            if (profiles.isOpen()) scenario->writeProfile(profiles.get(), *sim);
             ++nextProfile;
         }
     };
@@ -189,7 +381,8 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         p.endTime = endTime;
         p.steps = sim->steps();
         p.wallSeconds = std::chrono::duration<double>(now - wallStart).count();
-        p.automatonStepsPerSecond = p.wallSeconds > 0 ? automata * static_cast<double>(p.steps) / p.wallSeconds : 0;
+        p.automatonStepsPerSecond =
+            p.wallSeconds > 0 ? automata * static_cast<double>(p.steps) / p.wallSeconds : 0;
         options.onProgress(p);
     };
 
@@ -197,7 +390,7 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     while (sim->time() + 0.5 * sim->dt() < endTime && !sim->stopped()) {
         sim->step();
         if (sim->stopped()) break;
-        probe.record(*sim);
+        scenario->everyStep(*sim);
         if (sim->time() >= nextHistory) {
             writeHistoryRow();
             nextHistory += scene.output.historyInterval;
@@ -245,25 +438,17 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     for (const auto& st : sim->stages) stageSeconds[st.name] = st.seconds;
     s["stage_seconds"] = stageSeconds;
 
-    const ChainMeasures m = probe.analyse();
-    // Unmeasurable values are NaN, which nlohmann writes as null.
-    s["first_plateau_stress"] = m.firstPlateauStress;
-    s["wave_speed"] = m.waveSpeed;
-    s["stair_period"] = m.stairPeriod;
-    s["stair_levels"] = toJsonArray(m.stairLevels);
-    s["stair_jump_times"] = toJsonArray(m.jumpTimes);
-    s["stair_durations"] = toJsonArray(m.stairDurations);
-    const double length = sim->automata.x.back() - sim->automata.x.front();
-    s["final_deformation"] = (length0 - length) / length0;
+    s["automaton_size"] = scene.solver.automatonSize;
+    s["time_step_factor"] = scene.solver.timeStepFactor;
+    s["seed"] = scene.solver.seed;
+    scenario->summarize(s, *sim);
     s["capped_automata"] = sim->cappedAutomata();
-    const EnergyBalance e = sim->energy();
-    s["energy"] = {{"kinetic", e.kinetic}, {"elastic", e.elastic}, {"viscous_dissipation", e.viscous},
-                   {"boundary_work", e.boundaryWork}, {"initial", e.initial}};
-    s["energy_balance_error"] = e.relativeError();
+    summarizeEnergy(s, *sim);
 
     if (files) {
         history.commit();
         profiles.commit();
+        if (scene.type != SceneType::Chain) writeAutomata(dir / "automata.csv", *sim);
         writeWholeFile(dir / "summary.json", s.dump(2) + "\n");
     }
     return report;

@@ -86,9 +86,10 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     auto grow = [n](auto& v, auto value) { v.resize(n, value); };
     for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
                     &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
-                    &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
-                    &a.epsP})
+                    &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
+                    &a.epsP, &a.exx, &a.eyy, &a.exy})
         grow(*v, 0.0);
+    a.fit.resize(9 * n, 0.0);
     grow(a.returnFactor, 1.0);
     grow(a.xi, 1.0);
     grow(a.material, std::uint16_t{0});
@@ -167,7 +168,7 @@ void finishPairs(Simulation& sim, double d) {
     const std::size_t n = p.i.size();
     for (auto* v : {&p.r0, &p.area, &p.r, &p.eps, &p.epsRate, &p.sigma, &p.sigmaVisc, &p.nx, &p.ny,
                     &p.q0i, &p.q0j, &p.qi, &p.qj, &p.dEpsI, &p.dEpsJ, &p.dGamI, &p.dGamJ, &p.sI,
-                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate})
+                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate, &p.hgI, &p.hgJ})
         v->assign(n, 0.0);
     p.state.assign(n, PairState::Linked);
     p.active.assign(n, 1);
@@ -223,6 +224,7 @@ void setConfig(const SceneDesc& scene, Simulation& sim) {
     sim.config.manyBody = scene.solver.manyBody;
     sim.config.friction = scene.solver.friction;
     sim.config.contactSkin = scene.solver.contactSkin;
+    sim.config.hourglass = scene.solver.hourglass;
 }
 
 bool anyFracture(const Simulation& sim) {
@@ -239,6 +241,7 @@ void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fractur
     sim.stages.push_back({"pair_kinematics", &Simulation::stagePairKinematics2D});
     sim.stages.push_back({"automaton_volume", &Simulation::stageAutomatonVolume});
     sim.stages.push_back({"pair_trial_stress", &Simulation::stagePairTrialStress});
+    if (sim.config.hourglass > 0.0) sim.stages.push_back({"hourglass", &Simulation::stageHourglass});
     if (plasticity) sim.stages.push_back({"plasticity", &Simulation::stagePlasticity});
     if (fracture) sim.stages.push_back({"fracture", &Simulation::stageFracture});
     sim.stages.push_back({"pair_forces", &Simulation::stagePairForces2D});

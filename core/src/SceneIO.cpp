@@ -92,6 +92,7 @@ constexpr Range kViscosity{0.0, 10.0, false, false, ""};
 constexpr Range kUpdateInterval{1.0, 1e6, false, false, ""};
 constexpr Range kFriction{0.0, 2.0, false, false, ""};
 constexpr Range kContactSkin{0.01, 2.0, false, false, ""}; // in automaton diameters
+constexpr Range kHourglass{0.0, 1.0, false, false, ""};       // fraction of K'
 constexpr Range kTangentRatio{2.0, 1e4, false, false, ""};
 constexpr Range kMaxSteps{1.0, 1e12, false, false, ""};
 constexpr Range kTime{0.0, 1e3, false, false, "s"};
@@ -890,7 +891,7 @@ private:
         checkKeys(*solver, path,
                   {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
                    "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
-                   "contact_skin", "seed", "capped_tangent_ratio", "max_steps"});
+                   "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps"});
         const SolverDesc defaults;
         d.automatonSize =
             number(*solver, path, "automaton_size", kAutomatonSize, defaults.automatonSize);
@@ -916,6 +917,7 @@ private:
         d.fracture = boolean(*solver, path, "fracture", defaults.fracture);
         d.friction = number(*solver, path, "friction", kFriction, defaults.friction);
         d.contactSkin = number(*solver, path, "contact_skin", kContactSkin, defaults.contactSkin);
+        d.hourglass = number(*solver, path, "hourglass", kHourglass, defaults.hourglass);
         d.seed = unsignedInteger(*solver, path, "seed", kMaxSeed, defaults.seed);
         d.cappedTangentRatio = number(*solver, path, "capped_tangent_ratio", kTangentRatio,
                                       defaults.cappedTangentRatio);
@@ -1074,6 +1076,7 @@ std::string sceneToJson(const SceneDesc& scene) {
                    {"fracture", d.fracture},
                    {"friction", d.friction},
                    {"contact_skin", d.contactSkin},
+                   {"hourglass", d.hourglass},
                    {"seed", d.seed},
                    {"capped_tangent_ratio", d.cappedTangentRatio},
                    {"max_steps", d.maxStepsGuard}};

@@ -271,6 +271,34 @@ EnergyBalance Simulation::energy() const {
     return e;
 }
 
+void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const {
+    const auto& a = automata;
+    const std::size_t bodies = std::max<std::size_t>(1, bodyNames.size());
+    kinetic.assign(bodies, 0.0);
+    elastic.assign(bodies, 0.0);
+    const double d = config.referenceSize;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        kinetic[a.body[k]] += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] +
+                                                 d * d / 8.0 * a.omega[k] * a.omega[k]);
+        if (!config.oneDimensional && config.manyBody)
+            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+    }
+    if (config.oneDimensional) {
+        elastic[0] = energy().elastic;
+        return;
+    }
+    const auto& p = pairs;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!p.active[k]) continue;
+        const double Gi = materials[a.material[p.i[k]]].shearModulus;
+        const double Gj = materials[a.material[p.j[k]]].shearModulus;
+        elastic[a.body[p.i[k]]] +=
+            p.area[k] * p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4 * Gi);
+        elastic[a.body[p.j[k]]] +=
+            p.area[k] * p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4 * Gj);
+    }
+}
+
 void Simulation::checkEnergy() {
     const EnergyBalance e = energy();
     const double input = e.initial + std::max(e.boundaryWork, 0.0);

@@ -148,7 +148,7 @@ void Simulation::stageContactSearch() {
     const std::size_t total = base + fresh.i.size();
     for (auto* v : {&p.r0, &p.area, &p.r, &p.eps, &p.epsRate, &p.sigma, &p.sigmaVisc, &p.nx, &p.ny,
                     &p.q0i, &p.q0j, &p.qi, &p.qj, &p.dEpsI, &p.dEpsJ, &p.dGamI, &p.dGamJ, &p.sI,
-                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate})
+                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate, &p.hgI, &p.hgJ})
         v->resize(total, 0.0);
     p.i.resize(total);
     p.j.resize(total);
@@ -195,7 +195,8 @@ void Simulation::stageContactSearch() {
 double Simulation::sideStress(std::size_t k, bool sideJ) const {
     const std::int32_t id = sideJ ? pairs.j[k] : pairs.i[k];
     const double s = sideJ ? pairs.sJ[k] : pairs.sI[k];
-    return config.manyBody ? automata.sigmaM[id] + s : s;
+    const double hg = sideJ ? pairs.hgJ[k] : pairs.hgI[k];
+    return (config.manyBody ? automata.sigmaM[id] + s : s) + hg;
 }
 
 // Step 4 (PHYSICS.md 2.2): Delta h from positions, Delta l from the slip at the contact point, and
@@ -273,7 +274,12 @@ void Simulation::stageAutomatonVolume() {
     auto& a = automata;
     const auto& p = pairs;
     const std::size_t n = a.size();
-    std::fill(a.volSum.begin(), a.volSum.end(), 0.0);
+    // A pair that broke open leaves its last S (q - q0) as an offset fading over about 20 steps:
+    // dropping it at once would jump eps_v, and sigma_m with it, by up to K'/6 (docs/physics-notes.md).
+    for (std::size_t k = 0; k < n; ++k) {
+        a.volOffset[k] *= 0.95;
+        a.volSum[k] = a.volOffset[k];
+    }
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
         a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);
@@ -283,11 +289,12 @@ void Simulation::stageAutomatonVolume() {
     const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
     const double cld = config.viscosity.linear * d;
     const double invDt = 1.0 / dt_;
-    double maxRate = 0.0, viscPower = 0.0;
+    double maxRate = 0.0, viscPower = 0.0, maxTangent = 0.0;
     std::int64_t collapsed = -1;
     for (std::size_t k = 0; k < n; ++k) {
         const MaterialModel& m = materials[a.material[k]];
         const double ev = a.volSum[k] / a.volume0[k];
+        if (ev < 0.0) maxTangent = std::max(maxTangent, m.response.tangent(ev) / m.density);
         const double dev = ev - a.epsV[k];
         a.dEpsV[k] = dev;
         a.epsV[k] = ev;
@@ -316,9 +323,75 @@ void Simulation::stageAutomatonVolume() {
     }
     maxCompressionRate_ = maxRate;
     viscousPower_ = viscPower;
+    // The stable dt is recomputed every few steps; a sudden stiffening (an impact driving automata
+    // up the shock adiabat) must not wait for that: shrink at once when K' outgrew the last dt.
+    if (maxTangent > stiffestAtUpdate_ * 1.1) updateTimeStep2D();
     if (collapsed >= 0)
         stop(Instability::Kind::VolumeCollapse, collapsed, "volumetric strain", a.epsV[collapsed],
              time_ + dt_);
+}
+
+// Hourglass control [CHOICE] (PHYSICS.md 5 flags it: the volumetric term barely resists
+// short-wavelength modes, only the 2G pair springs do, and at K'/G >> 1 the lattice folds). For
+// every automaton the strain tensor E that best fits its pairs' central strains (least squares of
+// eps_i(j) = n.E.n) is found; each side then carries h K'(eps_v) (eps_i(j) - n.E.n). For any affine
+// deformation the residual is zero, so Hooke's law, the wave speeds and the HEL are untouched;
+// non-affine modes (checkerboard, a pressurised automaton pushing a stretched neighbour away) meet
+// a stiffness h K'.
+void Simulation::stageHourglass() {
+    auto& a = automata;
+    auto& p = pairs;
+    const std::size_t n = a.size();
+    std::fill(a.fit.begin(), a.fit.end(), 0.0);
+    auto accumulate = [&](std::int32_t id, double gx, double gy, double gxy, double e) {
+        double* f = &a.fit[9 * static_cast<std::size_t>(id)];
+        f[0] += gx * gx; f[1] += gx * gy; f[2] += gx * gxy;
+        f[3] += gy * gy; f[4] += gy * gxy; f[5] += gxy * gxy;
+        f[6] += gx * e; f[7] += gy * e; f[8] += gxy * e;
+    };
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!p.active[k]) continue;
+        const double nx = p.nx[k], ny = p.ny[k];
+        const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
+        accumulate(p.i[k], gx, gy, gxy, p.qi[k] / p.q0i[k] - 1.0);
+        accumulate(p.j[k], gx, gy, gxy, p.qj[k] / p.q0j[k] - 1.0);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const double* f = &a.fit[9 * k];
+        // Solve the symmetric 3x3 system by Cramer's rule; too few directions: no fit, no control.
+        const double m00 = f[0], m01 = f[1], m02 = f[2], m11 = f[3], m12 = f[4], m22 = f[5];
+        const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
+        const double det = m00 * c00 + m01 * c01 + m02 * c02;
+        if (!(std::abs(det) > 1e-6 * (m00 + m11 + m22) * (m00 + m11 + m22) * (m00 + m11 + m22))) {
+            a.exx[k] = a.eyy[k] = a.exy[k] = NAN;
+            continue;
+        }
+        const double c11 = m00 * m22 - m02 * m02, c12 = m01 * m02 - m00 * m12, c22 = m00 * m11 - m01 * m01;
+        const double b0 = f[6], b1 = f[7], b2 = f[8];
+        a.exx[k] = (c00 * b0 + c01 * b1 + c02 * b2) / det;
+        a.eyy[k] = (c01 * b0 + c11 * b1 + c12 * b2) / det;
+        a.exy[k] = (c02 * b0 + c12 * b1 + c22 * b2) / det;
+    }
+    const double h = config.hourglass;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!p.active[k]) {
+            p.hgI[k] = p.hgJ[k] = 0.0;
+            continue;
+        }
+        const double nx = p.nx[k], ny = p.ny[k];
+        const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
+        for (int side = 0; side < 2; ++side) {
+            const std::int32_t id = side ? p.j[k] : p.i[k];
+            double& out = side ? p.hgJ[k] : p.hgI[k];
+            if (std::isnan(a.exx[id])) {
+                out = 0.0;
+                continue;
+            }
+            const double e = side ? p.qj[k] / p.q0j[k] - 1.0 : p.qi[k] / p.q0i[k] - 1.0;
+            const double fitted = gx * a.exx[id] + gy * a.eyy[id] + gxy * a.exy[id];
+            out = h * materials[a.material[id]].response.tangent(a.epsV[id]) * (e - fitted);
+        }
+    }
 }
 
 // Step 6 (PHYSICS.md 2.3): elastic trial of the side forces, Delta s = 2G (Delta eps - Delta eps_v/3)
@@ -449,7 +522,11 @@ void Simulation::stageFracture() {
                          (p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4.0 * mi.shearModulus) +
                           p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4.0 * mj.shearModulus));
         p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-        if (p.r[k] >= p.r0[k]) p.active[k] = 0; // open: no compression to carry
+        if (p.r[k] >= p.r0[k]) { // open: no compression to carry
+            p.active[k] = 0;
+            a.volOffset[i] += p.area[k] * (p.qi[k] - p.q0i[k]);
+            a.volOffset[j] += p.area[k] * (p.qj[k] - p.q0j[k]);
+        }
     }
 }
 
@@ -475,7 +552,16 @@ void Simulation::stagePairForces2D() {
         double sigma = 0.5 * (sideStress(k, false) + sideStress(k, true));
         double tau = 0.5 * (p.tauI[k] + p.tauJ[k]);
         if (p.state[k] != PairState::Linked) {
-            sigma = std::min(sigma, 0.0);
+            // Compression only; and never more than an elastic uniaxial strain of the contact's
+            // own overlap would give, M' (h / r0) with M' = K'(eps_v) + 4G/3 [CHOICE]: the
+            // automata's pressure then cannot jump onto a contact the moment it closes (at 1.5 km/s
+            // that impulse drove the rod-plate interface unstable).
+            const MaterialModel& ci = materials[a.material[i]];
+            const MaterialModel& cj = materials[a.material[j]];
+            const double stiff = 0.5 * (ci.response.tangent(a.epsV[i]) + cj.response.tangent(a.epsV[j]) +
+                                        4.0 * (ci.shearModulus + cj.shearModulus) / 3.0);
+            const double h = p.r[k] - p.r0[k];
+            sigma = std::min(std::max(sigma, stiff * h / p.r0[k]), 0.0);
             const double cap = mu * -sigma;
             if (std::abs(tau) > cap) {
                 const double f = std::abs(tau) > 0.0 ? cap / std::abs(tau) : 0.0;
@@ -614,6 +700,11 @@ void Simulation::updateTimeStep2D() {
         rotLimit = std::min(rotLimit, config.referenceSize / (2.0 * std::sqrt(2.0) * m.shearSpeed()));
         maxC0 = std::max(maxC0, m.c0);
     }
+    stiffestAtUpdate_ = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (a.epsV[k] < 0.0)
+            stiffestAtUpdate_ = std::max(stiffestAtUpdate_, materials[a.material[k]].response.tangent(a.epsV[k]) /
+                                                                 materials[a.material[k]].density);
     const double cl = std::sqrt(maxTangent);
     const double d0 = config.referenceSize;
     const double zeta = (config.viscosity.linear * maxC0 + config.viscosity.quadratic *

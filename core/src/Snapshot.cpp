@@ -1,13 +1,15 @@
 // Snapshot: field metadata, the copy of a Simulation into a Snapshot, and the run's time series.
 //
-// Where each field comes from today (the 1D chain is the only scene type):
-//   Body               0 for every automaton (a chain is one body);
-//   Material           Automata::material;
+// Where each field comes from:
+//   Body, Material     Automata::body, Automata::material (indices; names in the snapshot);
 //   Velocity*          Automata::vx, vy;
-//   Pressure           minus the mean of the central stress sigma of the pairs the automaton is in
-//                      (for the chain: of the cells on either side of it);
-//   VonMises, PlasticStrain, Damage: not in the state yet, zeros, flagged not available.
-// A new per-automaton array in the solver state plugs in here, in fillField, and nowhere else.
+//   Pressure           2D: -Automata::sigmaM, the automaton's mean stress (viscosity included);
+//                      the 1D chain: minus the mean of the central stress sigma of the pairs the
+//                      automaton is in (the cells on either side of it);
+//   VonMises, PlasticStrain   2D with the plasticity stage (which keeps them current);
+//   Damage             2D: unlinked / initially linked pairs of the automaton.
+// What a scene does not have is zeros, flagged not available. A new per-automaton array in the
+// solver state plugs in here, in fillField, and nowhere else.
 #include "mca/Snapshot.hpp"
 
 #include "mca/ChainProbe.hpp"
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 namespace mca {
 
@@ -61,13 +64,20 @@ void pairPressure(const Simulation& sim, std::vector<float>& out) {
         out[k] = count[k] ? static_cast<float>(-sum[k] / count[k]) : 0.0f;
 }
 
+bool hasStage(const Simulation& sim, std::string_view name) {
+    for (const Simulation::Stage& st : sim.stages)
+        if (name == st.name) return true;
+    return false;
+}
+
 // Fills one field; returns whether the scene really has it (else the values are zeros).
 bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
     const Automata& a = sim.automata;
     const std::size_t n = a.size();
+    const bool twoD = !sim.config.oneDimensional;
     switch (f) {
     case Field::Body:
-        out.assign(n, 0.0f); // every scene so far is one body
+        copyAsFloat(a.body, out);
         return true;
     case Field::Material:
         copyAsFloat(a.material, out);
@@ -84,11 +94,29 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
         copyAsFloat(a.vy, out);
         return true;
     case Field::Pressure:
+        if (twoD) { // the automaton's own mean stress (PHYSICS.md 2.3), viscosity included
+            out.resize(n);
+            for (std::size_t k = 0; k < n; ++k) out[k] = static_cast<float>(-a.sigmaM[k]);
+            return true;
+        }
         pairPressure(sim, out);
         return sim.pairs.size() > 0;
     case Field::VonMises:
+        // Kept current by the plasticity stage (which homogenises the pair stresses each step).
+        if (!twoD || !hasStage(sim, "plasticity")) break;
+        copyAsFloat(a.vonMises, out);
+        return true;
     case Field::PlasticStrain:
+        if (!twoD || !hasStage(sim, "plasticity")) break;
+        copyAsFloat(a.epsP, out);
+        return true;
     case Field::Damage:
+        // The fraction of the automaton's initially linked pairs that have been unlinked.
+        if (!twoD) break;
+        out.resize(n);
+        for (std::size_t k = 0; k < n; ++k)
+            out[k] = a.linked0[k] ? static_cast<float>(a.broken[k]) / a.linked0[k] : 0.0f;
+        return true;
     case Field::Count:
         break;
     }
@@ -136,6 +164,11 @@ void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask) {
     copyAsFloat(a.y, out.y);
     // Every automaton has the scene's size d today; a per-automaton size would be read here.
     out.radius.assign(a.size(), static_cast<float>(0.5 * sim.config.referenceSize));
+    if (out.bodyNames != sim.bodyNames) out.bodyNames = sim.bodyNames;
+    if (out.materialNames.size() != sim.materials.size()) {
+        out.materialNames.clear();
+        for (const MaterialModel& m : sim.materials) out.materialNames.push_back(m.name);
+    }
     for (std::size_t k = 0; k < kFieldCount; ++k) {
         const auto f = static_cast<Field>(k);
         if (mask.has(f)) {

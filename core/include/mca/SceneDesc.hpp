@@ -127,6 +127,7 @@ struct SolverDesc {
     bool fracture = true;             // linked -> unlinked switching of PHYSICS.md 3.2 (2D)
     double friction = 0.1;            // Coulomb mu between unlinked automata (PHYSICS.md 3.3)
     double contactSkin = 0.2;         // cell-list skin, in automaton diameters
+    double hourglass = 0.1;           // hourglass-control stiffness, as a fraction of K' (2D)
     std::uint64_t seed = 1;           // seed of the strength-scatter generator (stored with the run)
     double cappedTangentRatio = 30.0; // K'_max / K where the shock-adiabat branch is capped (2.3)
     double maxStepsGuard = 5e8;      // refuse scenes that would take more steps than this

@@ -87,6 +87,7 @@ public:
         // Fraction of the lagged side mismatch R fed back into the split of PHYSICS.md 2.2
         // (1 = the full closed form; see docs/physics-notes.md for why the default is 0).
         double splitRelaxation = 0.0;
+        double hourglass = 0.0;          // hourglass-control stiffness / K' (docs/physics-notes.md)
     };
 
     Automata automata;
@@ -108,6 +109,7 @@ public:
     void stagePairKinematics2D();
     void stageAutomatonVolume();
     void stagePairTrialStress();
+    void stageHourglass();
     void stagePlasticity();
     void stageFracture();
     void stagePairForces2D();
@@ -116,6 +118,9 @@ public:
     // Homogenised deviatoric stress (dxx, dyy, dxy) and von Mises stress of every automaton from
     // the current pair forces (PHYSICS.md 3.1 step 1-3); the plasticity stage does this itself.
     void homogeniseStress();
+    // Kinetic and elastic energy per body (indexed by Automata::body), J; pair sides count for the
+    // body of their automaton.
+    void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;
     // Number of linked pairs switched to unlinked so far.
     std::int64_t brokenPairs() const { return brokenPairs_; }
     // Number of contact (non-lattice) pairs currently in the pair list.
@@ -159,6 +164,7 @@ private:
     void initialise2D();
     double sideStress(std::size_t k, bool sideJ) const; // sigma_i(j) or sigma_j(i), Pa
 
+    double stiffestAtUpdate_ = 0.0; // max K'/rho over compressed automata at the last dt update
     std::int64_t brokenPairs_ = 0;
     std::size_t latticePairs_ = 0;
     double plasticWork_ = 0.0;     // J dissipated by the radial return

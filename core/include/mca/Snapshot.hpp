@@ -122,6 +122,8 @@ struct Snapshot {
     // fields[f] has one value per automaton when f was in the mask, else it is empty.
     std::array<std::vector<float>, kFieldCount> fields;
     std::array<bool, kFieldCount> available{}; // the scene really has this field (else zeros)
+    // Names of the indices of the Body and Material fields ("plate 1", "steel-4340").
+    std::vector<std::string> bodyNames, materialNames;
 
     SeriesBlock series;
 

@@ -49,6 +49,7 @@ struct Automata {
     std::vector<double> sigmaM;   // mean stress f_EOS(epsV) + q, Pa (tension positive)
     std::vector<double> viscQ;    // the artificial-viscosity part q of sigmaM, Pa (<= 0)
     std::vector<double> volSum;   // scratch: sum of S (q - q0) over the automaton's pairs, m^3
+    std::vector<double> volOffset; // S (q - q0) of pairs that broke open, fading out, m^3
     std::vector<double> dxx, dyy, dxy; // homogenised deviatoric stress of the pairs, Pa
     std::vector<double> returnFactor;  // radial-return factor M of the last step (1 = elastic)
     std::vector<double> vonMises; // 3D von Mises stress of the homogenised stress, Pa
@@ -56,14 +57,17 @@ struct Automata {
     std::vector<double> xi;       // strength scatter multiplier (PHYSICS.md 4.3)
     std::vector<std::uint8_t> linked0; // linked pairs at the start
     std::vector<std::uint8_t> broken;  // of those, now unlinked
+    std::vector<double> fit;           // scratch of the hourglass stage: 9 per automaton
+    std::vector<double> exx, eyy, exy; // strain tensor fitted to the automaton's pairs
 
     std::size_t size() const { return x.size(); }
 
     void resize(std::size_t n) {
         for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                         &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
-                        &viscQ, &volSum, &dxx, &dyy, &dxy, &vonMises, &epsP})
+                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy})
             v->assign(n, 0.0);
+        fit.assign(9 * n, 0.0);
         returnFactor.assign(n, 1.0);
         xi.assign(n, 1.0);
         material.assign(n, 0);
@@ -99,6 +103,7 @@ struct Pairs {
     std::vector<double> dGamI, dGamJ; // shear increments of the last step
     std::vector<double> sI, sJ;       // deviatoric central specific force per side, Pa
     std::vector<double> tauI, tauJ;   // tangential specific force per side, Pa
+    std::vector<double> hgI, hgJ;     // hourglass-control part of the central force per side, Pa
     std::vector<double> tau;          // applied tangential specific force, Pa
     std::vector<double> slipRate;     // relative slip rate at the contact point, m/s
     std::vector<std::uint8_t> active; // 1 while the pair carries force (linked, or in contact)
@@ -110,7 +115,7 @@ struct Pairs {
         j.assign(n, 0);
         for (auto* v : {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j,
                         &qi, &qj, &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau,
-                        &slipRate})
+                        &slipRate, &hgI, &hgJ})
             v->assign(n, 0.0);
         state.assign(n, PairState::Linked);
         active.assign(n, 1);

@@ -1,0 +1,147 @@
+// PenetrationProbe: rod velocity, length, depth, deflection, lips and perforation.
+#include "mca/PenetrationProbe.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mca {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+std::int32_t findRoot(std::vector<std::int32_t>& parent, std::int32_t k) {
+    while (parent[k] != k) {
+        parent[k] = parent[parent[k]];
+        k = parent[k];
+    }
+    return k;
+}
+} // namespace
+
+PenetrationProbe::PenetrationProbe(const SceneDesc& scene, const Simulation& sim)
+    : d_(scene.solver.automatonSize) {
+    const PenetrationDesc& p = scene.penetration;
+    const double alpha = p.rod.obliquity * kPi / 180.0;
+    ax_ = std::sin(alpha);
+    ay_ = -std::cos(alpha);
+    u0_ = p.rod.velocity;
+    plates_ = p.plates.size();
+    rodBody_ = static_cast<std::uint16_t>(plates_);
+    top_ = 0.0;
+    double y = 0.0;
+    for (std::size_t k = 0; k < p.plates.size(); ++k) {
+        if (k > 0) y -= p.plates[k].gap;
+        y -= p.plates[k].thickness;
+    }
+    bottom_ = y;
+    parent_.resize(sim.automata.size());
+    member_.resize(sim.automata.size());
+    l0_ = rodState(sim).length;
+}
+
+std::size_t PenetrationProbe::largestFragment(const Simulation& sim, std::uint16_t b) {
+    const auto& a = sim.automata;
+    const auto& p = sim.pairs;
+    const std::size_t n = a.size();
+    for (std::size_t k = 0; k < n; ++k) parent_[k] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (p.state[k] != PairState::Linked) continue;
+        const std::int32_t i = p.i[k], j = p.j[k];
+        if (a.body[i] != b || a.body[j] != b) continue;
+        const std::int32_t ri = findRoot(parent_, i), rj = findRoot(parent_, j);
+        if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);
+    }
+    // Count members per root (reusing member_ as scratch is not possible: use a local count).
+    std::vector<std::int32_t> count(n, 0);
+    std::int32_t best = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (a.body[k] != b) continue;
+        const std::int32_t r = findRoot(parent_, static_cast<std::int32_t>(k));
+        if (++count[r] > (best < 0 ? 0 : count[best])) best = r;
+    }
+    std::size_t members = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        member_[k] = a.body[k] == b && best >= 0 && findRoot(parent_, static_cast<std::int32_t>(k)) == best;
+        members += member_[k];
+    }
+    return members;
+}
+
+RodState PenetrationProbe::rodState(const Simulation& sim) {
+    RodState s;
+    s.automata = largestFragment(sim, rodBody_);
+    if (s.automata == 0) return s;
+    const auto& a = sim.automata;
+    double mass = 0.0, momentum = 0.0, amin = 1e300, amax = -1e300;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!member_[k]) continue;
+        mass += a.mass[k];
+        momentum += a.mass[k] * (a.vx[k] * ax_ + a.vy[k] * ay_);
+        const double axial = a.x[k] * ax_ + a.y[k] * ay_;
+        amin = std::min(amin, axial);
+        amax = std::max(amax, axial);
+    }
+    s.velocity = momentum / mass;
+    s.length = amax - amin + d_;
+    // The first plate's top face passes through the origin; along the axis it is at 0.
+    s.depth = std::max(0.0, amax + 0.5 * d_);
+    // Lateral centroids of axial bins of 2 d.
+    const auto bins = static_cast<std::size_t>(std::ceil(s.length / (2.0 * d_))) + 1;
+    binMass_.assign(bins, 0.0);
+    binLat_.assign(bins, 0.0);
+    std::vector<int> binCount(bins, 0);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!member_[k]) continue;
+        const double axial = a.x[k] * ax_ + a.y[k] * ay_;
+        const double lateral = a.x[k] * -ay_ + a.y[k] * ax_;
+        const auto b = std::min(bins - 1, static_cast<std::size_t>((axial - amin) / (2.0 * d_)));
+        binMass_[b] += a.mass[k];
+        binLat_[b] += a.mass[k] * lateral;
+        ++binCount[b];
+    }
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t b = 0; b < bins; ++b) {
+        if (binCount[b] < 4) continue;
+        const double c = binLat_[b] / binMass_[b];
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+    }
+    s.deflection = hi > lo ? hi - lo : 0.0;
+    return s;
+}
+
+void PenetrationProbe::record(const Simulation& sim) {
+    maxDeflection_ = std::max(maxDeflection_, rodState(sim).deflection);
+}
+
+PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
+    PenetrationMeasures m;
+    m.initialVelocity = u0_;
+    m.initialLength = l0_;
+    m.final = rodState(sim);
+    maxDeflection_ = std::max(maxDeflection_, m.final.deflection);
+    m.maxLateralDeflection = maxDeflection_;
+    m.velocityDropRatio = (u0_ - m.final.velocity) / u0_;
+    m.lengthLossRatio = (l0_ - m.final.length) / l0_;
+    // Perforation: rearmost disc edge of the fragment below the last plate's bottom face, or the
+    // nose below it while still moving.
+    const auto& a = sim.automata;
+    double tailY = -1e300, noseY = 1e300;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!member_[k]) continue;
+        tailY = std::max(tailY, a.y[k] + 0.5 * d_);
+        noseY = std::min(noseY, a.y[k] - 0.5 * d_);
+    }
+    m.perforated = m.final.automata > 0 &&
+                   (tailY < bottom_ || (noseY < bottom_ && m.final.velocity > 0.01 * u0_));
+    // Lips of the first and the last plate, from their largest linked fragments.
+    largestFragment(sim, 0);
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (member_[k]) m.entryLipHeight = std::max(m.entryLipHeight, a.y[k] + 0.5 * d_ - top_);
+    largestFragment(sim, static_cast<std::uint16_t>(plates_ - 1));
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (member_[k]) m.exitLipHeight = std::max(m.exitLipHeight, bottom_ - (a.y[k] - 0.5 * d_));
+    return m;
+}
+
+} // namespace mca

@@ -1,0 +1,575 @@
+// tst_Gui: MCA Studio's window driven like a user would, headless under Xvfb (label ui).
+//
+// Runs under `xvfb-run -a` with Qt's xcb platform and GLX (never the offscreen platform: a shown
+// QOpenGLWidget crashes Qt 6.4 there). The scene is built by typing into the scene panel's fields;
+// runs are watched through the controller's signals; exports are read back and checked against
+// what the run produced: the PNG's pixels at the automata have the colours the scale gives their
+// values, the CSV files hold the same numbers as the snapshot and the series. The batch picture
+// mode (mca-studio --offscreen) is checked for its exit codes and its refusal to overwrite.
+// Waits are bounded by generous timeouts; the only timing asserted is the event loop's latency
+// while the solver runs (90th percentile under 100 ms), with a wide margin.
+#include "GraphicsSetup.hpp"
+#include "LiveBench.hpp"
+#include "LivePlot.hpp"
+#include "MainWindow.hpp"
+#include "MaterialEditor.hpp"
+#include "OffscreenRenderer.hpp"
+#include "RunController.hpp"
+#include "SceneDocument.hpp"
+#include "ScenePanel.hpp"
+#include "ViewPanel.hpp"
+#include "VtkView.hpp"
+
+#include "mca/SceneIO.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProcess>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSet>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QToolButton>
+#include <QtTest>
+
+#include <cmath>
+#include <memory>
+
+using namespace mca;
+using namespace mca::ui;
+
+namespace {
+
+constexpr int kTimeoutMs = 30000; // hang guard
+
+QStringList readCsv(const QString& path, QStringList* comments = nullptr) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    QStringList rows;
+    for (const QByteArray& line : f.readAll().split('\n')) {
+        if (line.isEmpty()) continue;
+        if (line.startsWith('#')) {
+            if (comments) *comments << QString::fromUtf8(line);
+            continue;
+        }
+        rows << QString::fromUtf8(line);
+    }
+    return rows;
+}
+
+bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) + 1e-300; }
+
+} // namespace
+
+class tst_Gui : public QObject {
+    Q_OBJECT
+
+private slots:
+    void init();
+    void cleanup();
+
+    void everySceneTypeHasAValidDefaultAndForm();
+    void buildSceneWithKeyboardAndUndo();
+    void invalidFieldShowsMessageAndBlocksRun();
+    void runPauseStepResumeStop();
+    void exportPngHasTheAutomataColours();
+    void exportCsvReadsBack();
+    void hoverShowsTheAutomaton();
+    void materialEditorEditsAndPlots();
+    void saveOpenAndRecentFiles();
+    void closeDuringRunStopsTheSolver();
+    void eventLoopStaysResponsiveWhileRunning();
+    void offscreenCommandLine();
+
+private:
+    QLineEdit* edit(const QString& name) const {
+        return window_->findChild<QLineEdit*>(name);
+    }
+    void type(const QString& name, const QString& text) {
+        QLineEdit* e = edit(name);
+        QVERIFY2(e, qPrintable("no line edit " + name));
+        e->setFocus();
+        QTest::keyClick(e, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(e, text);
+        QTest::keyClick(e, Qt::Key_Return);
+    }
+    void click(const QString& action) {
+        auto* b = window_->findChild<QToolButton*>("button:" + action);
+        QVERIFY2(b, qPrintable("no button for " + action));
+        QVERIFY2(b->isEnabled(), qPrintable(action + " is disabled"));
+        QTest::mouseClick(b, Qt::LeftButton);
+    }
+    // A chain that runs far longer than any test: stopped or discarded by the test.
+    void typeLongChain() {
+        type("chain.automata", "2000");
+        type("solver.end_time", "50000"); // us
+    }
+    RunController* run() const { return window_->runController(); }
+    const Snapshot& snap() const { return *run()->snapshot(); }
+    bool waitFor(const std::function<bool()>& cond, int ms = kTimeoutMs) {
+        QElapsedTimer t;
+        t.start();
+        while (!cond()) {
+            if (t.elapsed() > ms) return false;
+            QTest::qWait(10);
+        }
+        return true;
+    }
+
+    std::unique_ptr<MainWindow> window_;
+    QStringList asked_;
+    QMessageBox::StandardButton answer_ = QMessageBox::Discard;
+    QTemporaryDir dir_;
+};
+
+void tst_Gui::init() {
+    asked_.clear();
+    answer_ = QMessageBox::Discard;
+    window_ = std::make_unique<MainWindow>();
+    window_->setAsker([this](const QString& title, const QString& text, auto, auto) {
+        asked_ << title + ": " + text;
+        return answer_;
+    });
+    // The tests drive the chain, whatever scene a new window starts with.
+    window_->document()->reset(sceneTypeUi("chain").defaultDocument());
+    window_->resize(1200, 800);
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+}
+
+// Every scene type's default document is valid and its form has an editor showing each field's
+// value; switching types rebuilds the form.
+void tst_Gui::everySceneTypeHasAValidDefaultAndForm() {
+    for (const SceneTypeUi& t : sceneTypes()) {
+        window_->document()->reset(t.defaultDocument());
+        QVERIFY2(window_->document()->isValid(), qPrintable(t.type + ": " + window_->document()->errorMessage()));
+        QCOMPARE(window_->document()->type(), t.type);
+        for (const FieldSpec& f : t.fields) {
+            QWidget* e = window_->scenePanel()->editor(f.path);
+            QVERIFY2(e, qPrintable(f.path));
+            if (auto* line = qobject_cast<QLineEdit*>(e))
+                QVERIFY2(!line->text().isEmpty() || window_->document()->value(f.path).is_null(),
+                         qPrintable(f.path));
+            QVERIFY2(window_->scenePanel()->message(f.path).isEmpty(), qPrintable(f.path));
+        }
+        QVERIFY(window_->action("run")->isEnabled());
+    }
+}
+
+void tst_Gui::cleanup() {
+    answer_ = QMessageBox::Discard;
+    window_->close();
+    window_.reset();
+}
+
+// Typing into the fields sets SI values in the document (display units converted); a combo's
+// choice by keyboard too; undo and redo walk the edits back and forth.
+void tst_Gui::buildSceneWithKeyboardAndUndo() {
+    SceneDocument* doc = window_->document();
+    type("chain.automata", "60");
+    type("chain.driven_velocity", "150");
+    type("solver.automaton_size", "0.25"); // mm
+    type("solver.end_time", "20");         // us
+    QCOMPARE(doc->value("chain.automata"), Json(60));
+    QCOMPARE(doc->value("chain.driven_velocity").get<double>(), 150.0);
+    QCOMPARE(doc->value("solver.automaton_size").get<double>(), 2.5e-4);
+    QCOMPARE(doc->value("solver.end_time").get<double>(), 2e-5);
+    auto* response = window_->findChild<QComboBox*>("solver.response");
+    QVERIFY(response);
+    response->setFocus();
+    QCOMPARE(response->currentText(), QString("linear"));
+    QTest::keyClick(response, Qt::Key_Down);
+    QCOMPARE(doc->value("solver.response"), Json("shock_adiabat"));
+    QVERIFY(doc->isValid());
+    QCOMPARE(doc->scene()->chain.automata, 60);
+    QCOMPARE(doc->scene()->solver.response, ResponseLaw::ShockAdiabat);
+    QVERIFY(doc->isModified());
+    QVERIFY(window_->windowTitle().contains("[*]") || window_->isWindowModified());
+
+    QAction* undo = window_->action("undo");
+    undo->trigger();
+    QCOMPARE(doc->value("solver.response"), Json("linear"));
+    QCOMPARE(response->currentText(), QString("linear"));
+    undo->trigger();
+    QCOMPARE(doc->value("solver.end_time").get<double>(), 1.2e-4);
+    QCOMPARE(edit("solver.end_time")->text(), QString("120"));
+    window_->action("redo")->trigger();
+    QCOMPARE(edit("solver.end_time")->text(), QString("20"));
+    QCOMPARE(doc->value("solver.end_time").get<double>(), 2e-5);
+}
+
+// A bad value is marked on its field with SceneIO's message (path, value, allowed range), several
+// at once; Run stays disabled until every one is fixed.
+void tst_Gui::invalidFieldShowsMessageAndBlocksRun() {
+    QAction* runAction = window_->action("run");
+    QVERIFY(runAction->isEnabled());
+    type("chain.automata", "-5");
+    auto* automataError = window_->findChild<QLabel*>("error:chain.automata");
+    QVERIFY(automataError && automataError->isVisible());
+    QVERIFY2(automataError->text().contains("chain.automata = -5: out of range; allowed 2 <= "
+                                            "automata <= 10000000"),
+             qPrintable(automataError->text()));
+    QVERIFY(!runAction->isEnabled());
+    QVERIFY(!window_->findChild<QToolButton*>("button:run")->isEnabled());
+    QVERIFY(edit("chain.automata")->property("invalid").toBool());
+
+    type("chain.driven_velocity", "fast");
+    auto* velocityError = window_->findChild<QLabel*>("error:chain.driven_velocity");
+    QVERIFY2(velocityError->text().contains("chain.driven_velocity = \"fast\": wrong type (string)"),
+             qPrintable(velocityError->text()));
+    QVERIFY(automataError->isVisible()); // both are marked
+
+    type("chain.automata", "50");
+    QVERIFY(!automataError->isVisible());
+    QVERIFY(!runAction->isEnabled()); // the velocity still blocks it
+    QVERIFY(!window_->startRun());
+    QVERIFY(!run()->hasRun());
+    type("chain.driven_velocity", "20000");
+    QVERIFY(velocityError->text().contains("allowed -10000 <= driven_velocity <= 10000 m/s"));
+    type("chain.driven_velocity", "200");
+    QVERIFY(!velocityError->isVisible());
+    QVERIFY(runAction->isEnabled());
+    QVERIFY(window_->startRun());
+}
+
+void tst_Gui::runPauseStepResumeStop() {
+    typeLongChain();
+    QSignalSpy snapshots(run(), &RunController::snapshotTaken);
+    click("run");
+    QVERIFY(waitFor([&] { return snapshots.count() >= 4 && snap().step > 0; }));
+    double t = -1;
+    for (int k = 0; k < 3; ++k) { // the time advances from one snapshot to the next
+        const int seen = static_cast<int>(snapshots.count());
+        QVERIFY(waitFor([&] { return snapshots.count() > seen; }));
+        QVERIFY(snap().time > t);
+        t = snap().time;
+    }
+    QCOMPARE(snap().state, RunState::Running);
+    QVERIFY(window_->findChild<QProgressBar*>("progress")->format().startsWith("t = "));
+    QVERIFY(window_->viewPanel()->view()->framesPainted() > 0);
+    QVERIFY(!window_->action("run")->isEnabled());
+
+    click("pause");
+    QVERIFY(waitFor([&] { return run()->state() == RunState::Paused; }));
+    QVERIFY(window_->action("resume")->isEnabled());
+    const double pausedTime = snap().time;
+    const std::int64_t pausedStep = snap().step;
+    QTest::qWait(300);
+    QCOMPARE(snap().time, pausedTime);
+
+    // MCA_GUI_SCREENSHOTS=DIR keeps a picture of the window (for people and CI artefacts).
+    if (const QString shots = qEnvironmentVariable("MCA_GUI_SCREENSHOTS"); !shots.isEmpty())
+        window_->grab().save(QDir(shots).filePath("main-window-paused.png"));
+
+    click("step");
+    QVERIFY(waitFor([&] { return snap().step != pausedStep; }));
+    QCOMPARE(snap().step, pausedStep + 1);
+    QTest::qWait(200);
+    QCOMPARE(snap().step, pausedStep + 1);
+    QCOMPARE(run()->state(), RunState::Paused);
+
+    click("resume");
+    QVERIFY(waitFor([&] { return snap().step > pausedStep + 100; }));
+    QCOMPARE(run()->state(), RunState::Running);
+
+    QSignalSpy ended(run(), &RunController::runEnded);
+    click("stop");
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    QCOMPARE(run()->state(), RunState::Stopped);
+    QVERIFY(snap().time < snap().endTime);
+    QVERIFY(window_->action("run")->isEnabled());
+    QVERIFY(window_->action("reset")->isEnabled());
+    QVERIFY(run()->history().rowCount() > 2);
+    QVERIFY(window_->livePlot()->points(0, 0).size() > 2); // stress against deformation
+
+    // A new run replaces these results: the window asks first, and Cancel keeps them.
+    answer_ = QMessageBox::Cancel;
+    QVERIFY(!window_->startRun());
+    QCOMPARE(asked_.size(), 1);
+    QCOMPARE(run()->state(), RunState::Stopped);
+    answer_ = QMessageBox::Discard;
+    QVERIFY(window_->resetRun());
+    QVERIFY(!run()->hasRun());
+}
+
+// The exported picture shows every automaton in the colour the scale gives its pressure, on the
+// background, with a scalar bar: checked pixel by pixel at the automata's centres.
+void tst_Gui::exportPngHasTheAutomataColours() {
+    type("solver.end_time", "6"); // us: the elastic wave is half way along the chain
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    QCOMPARE(run()->state(), RunState::Finished);
+    const QString path = dir_.filePath("chain.png");
+    QString error;
+    QVERIFY2(window_->exportImage(path, QSize(800, 300), &error), qPrintable(error));
+    QImage image(path);
+    QCOMPARE(image.size(), QSize(800, 300));
+    image = image.convertToFormat(QImage::Format_RGB32);
+
+    QSet<QRgb> colours;
+    for (int y = 0; y < image.height(); y += 3)
+        for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y));
+    QVERIFY2(colours.size() > 20, qPrintable(QString::number(colours.size())));
+
+    const OffscreenRenderer* r = window_->imageExporter();
+    QVERIFY(r);
+    const Snapshot& s = snap();
+    const auto& p = s.field(Field::Pressure);
+    QVERIFY(r->layer().rangeMax() > 1e9); // a GPa wave: the colours below are not all one
+    int checked = 0, distinct = 0;
+    QColor previous;
+    for (std::size_t k = 0; k < s.automata(); k += 3) {
+        const QPointF at = r->worldToPixel(s.x[k], s.y[k]);
+        const QColor got = image.pixelColor(static_cast<int>(std::floor(at.x())),
+                                            static_cast<int>(std::floor(at.y())));
+        const QColor want = r->layer().colourFor(p[k]);
+        const int diff = std::max({std::abs(got.red() - want.red()), std::abs(got.green() - want.green()),
+                                   std::abs(got.blue() - want.blue())});
+        QVERIFY2(diff <= 4, qPrintable(QString("automaton %1 at (%2, %3): %4 instead of %5")
+                                           .arg(k).arg(at.x()).arg(at.y())
+                                           .arg(got.name(), want.name())));
+        distinct += got != previous;
+        previous = got;
+        ++checked;
+    }
+    QVERIFY(checked > 30 && distinct > 3);
+    const QColor bg = r->layer().background();
+    QCOMPARE(image.pixelColor(400, 60).rgb() & 0xffffff, bg.rgb() & 0xffffff); // above the chain
+}
+
+void tst_Gui::exportCsvReadsBack() {
+    type("solver.end_time", "10");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    QVERIFY(window_->hasUnsavedResults());
+
+    const QString series = dir_.filePath("series.csv");
+    QString error;
+    QVERIFY2(window_->exportSeriesCsv(series, &error), qPrintable(error));
+    QVERIFY(!window_->hasUnsavedResults()); // the run's results are in a file now
+    const SeriesHistory& h = run()->history();
+    const QStringList rows = readCsv(series);
+    QCOMPARE(rows.size(), static_cast<qsizetype>(h.rowCount() + 1));
+    QCOMPARE(rows.front(), QString("time_s,step,dt_s,driven_end_compressive_stress_Pa,deformation,"
+                                   "chain_length_m,kinetic_energy_J,elastic_energy_J,"
+                                   "viscous_dissipation_J,boundary_work_J,energy_balance_error,"
+                                   "capped_automata"));
+    for (std::size_t r : {std::size_t(0), h.rowCount() / 2, h.rowCount() - 1}) {
+        const QStringList cells = rows[static_cast<qsizetype>(r + 1)].split(',');
+        QCOMPARE(cells.size(), static_cast<qsizetype>(h.columns.size()));
+        for (std::size_t c = 0; c < h.columns.size(); ++c)
+            QVERIFY2(close(cells[static_cast<qsizetype>(c)].toDouble(), h.at(r, c), 1e-8),
+                     qPrintable(QString("row %1 column %2").arg(r).arg(c)));
+    }
+    QVERIFY(close(rows.back().split(',').front().toDouble(), snap().time, 1e-8));
+
+    const QString field = dir_.filePath("field.csv");
+    QVERIFY2(window_->exportFieldCsv(field, &error), qPrintable(error));
+    QStringList comments;
+    const QStringList frows = readCsv(field, &comments);
+    QVERIFY(comments.size() == 1 && comments.front().contains("step=" + QString::number(snap().step)));
+    const QStringList header = frows.front().split(',');
+    QCOMPARE(header.mid(0, 4), QStringList({"automaton", "x_m", "y_m", "radius_m"}));
+    const auto pressure = header.indexOf("pressure_Pa");
+    const auto vx = header.indexOf("velocity_x_m_s");
+    QVERIFY(pressure > 0 && vx > 0);
+    QCOMPARE(frows.size(), static_cast<qsizetype>(snap().automata() + 1));
+    for (std::size_t k = 0; k < snap().automata(); k += 7) {
+        const QStringList cells = frows[static_cast<qsizetype>(k + 1)].split(',');
+        QCOMPARE(cells[0].toULongLong(), static_cast<qulonglong>(k));
+        QCOMPARE(cells[1].toFloat(), snap().x[k]);
+        QCOMPARE(cells[pressure].toFloat(), snap().field(Field::Pressure)[k]);
+        QCOMPARE(cells[vx].toFloat(), snap().field(Field::VelocityX)[k]);
+    }
+}
+
+void tst_Gui::hoverShowsTheAutomaton() {
+    type("solver.end_time", "5");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    VtkView* view = window_->viewPanel()->view();
+    const long frames = view->framesPainted();
+    QVERIFY(waitFor([&] { return view->framesPainted() > frames; })); // fitted to the chain
+    const std::size_t k = 37;
+    const QPointF at = view->toWidget(QPointF(snap().x[k], snap().y[k]));
+    QTest::mouseMove(view, at.toPoint());
+    QVERIFY(waitFor([&] { return window_->viewPanel()->hoverText().startsWith("automaton"); }, 5000));
+    const QString text = window_->viewPanel()->hoverText();
+    QVERIFY2(text.startsWith(QString("automaton %1:").arg(k)), qPrintable(text));
+    QVERIFY(text.contains("Pressure") && text.contains("Velocity x"));
+    QVERIFY(!text.contains("von Mises")); // not in a chain
+}
+
+void tst_Gui::materialEditorEditsAndPlots() {
+    MaterialEditor* m = window_->materialEditor();
+    QCOMPARE(m->materialName(), QString("steel"));
+    QCOMPARE(m->resolvedValue("density"), 7850.0);
+    type("material.density", "8000");
+    SceneDocument* doc = window_->document();
+    QCOMPARE(doc->value("materials.steel.density").get<double>(), 8000.0);
+    QVERIFY(doc->isValid());
+    QCOMPARE(doc->scene()->materials.at("steel").density, 8000.0);
+    QCOMPARE(doc->scene()->materials.at("steel").c0, 4570.0); // the rest stays the preset's
+    type("material.shear_modulus", "90"); // GPa
+    QCOMPARE(doc->value("materials.steel.shear_modulus").get<double>(), 9e10);
+
+    // The chart: the linear law is K eps, the adiabat stiffens in compression.
+    const QList<QPointF> lin = m->linearCurve(), adi = m->adiabatCurve();
+    QVERIFY(lin.size() > 10 && lin.size() == adi.size());
+    const double K = 8000.0 * 4570.0 * 4570.0;
+    const QPointF p = lin[lin.size() / 3];
+    QVERIFY(close(p.y(), K * p.x() * 1e-9, 1e-9));
+    QVERIFY(adi[adi.size() / 3].y() > p.y());
+
+    type("material.b", "-1");
+    auto* err = window_->findChild<QLabel*>("error:material.b");
+    QVERIFY2(!err->isHidden() && err->text().contains("materials.steel.b = -1: out of range"),
+             qPrintable(err->text()));
+    QVERIFY(!window_->action("run")->isEnabled());
+    QTest::mouseClick(window_->findChild<QPushButton*>("materialReset"), Qt::LeftButton);
+    QVERIFY(doc->value("materials.steel").is_null());
+    QVERIFY(doc->isValid());
+    QCOMPARE(edit("material.density")->text(), QString("7850"));
+}
+
+void tst_Gui::saveOpenAndRecentFiles() {
+    type("chain.automata", "77");
+    const QString path = dir_.filePath("scene.json");
+    QVERIFY(window_->saveScene(path));
+    QVERIFY(!window_->document()->isModified());
+    // The file is the CLI's format: SceneIO reads it back to the same scene.
+    const SceneDesc fromFile = loadScene(path.toStdString());
+    QCOMPARE(fromFile.chain.automata, 77);
+    window_->document()->reset(sceneTypeUi("chain").defaultDocument());
+    QCOMPARE(edit("chain.automata")->text(), QString("100"));
+    QVERIFY(window_->openScene(path));
+    QCOMPARE(edit("chain.automata")->text(), QString("77"));
+    const QStringList recent = QSettings().value("recentFiles").toStringList();
+    QVERIFY(!recent.isEmpty() && recent.front() == QFileInfo(path).absoluteFilePath());
+
+    // A file that is not JSON is refused with SceneIO's message; the document stays.
+    const QString bad = dir_.filePath("bad.json");
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{ \"schema_version\": 1 \"type\": \"chain\" }");
+    f.close();
+    QVERIFY(!window_->openScene(bad));
+    QVERIFY(asked_.last().contains("malformed JSON"));
+    QCOMPARE(edit("chain.automata")->text(), QString("77"));
+}
+
+// Closing the window in the middle of a run asks about the results, then stops the solver thread
+// and joins it; answering Cancel keeps the window and the run.
+void tst_Gui::closeDuringRunStopsTheSolver() {
+    typeLongChain();
+    QVERIFY(window_->saveScene(dir_.filePath("long.json"))); // no question about the scene
+    QSignalSpy snapshots(run(), &RunController::snapshotTaken);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return snapshots.count() >= 3; }));
+
+    answer_ = QMessageBox::Cancel;
+    QVERIFY(!window_->close());
+    QVERIFY(window_->isVisible());
+    QCOMPARE(asked_.size(), 1);
+    QVERIFY(run()->isActive());
+    const int seen = static_cast<int>(snapshots.count());
+    QVERIFY(waitFor([&] { return snapshots.count() > seen; })); // still running
+
+    answer_ = QMessageBox::Discard;
+    QVERIFY(window_->close());
+    QCOMPARE(asked_.size(), 2);
+    QVERIFY(!window_->isVisible());
+    QVERIFY(!run()->hasRun()); // the runner is gone: its thread was stopped and joined
+}
+
+// The GUI thread keeps serving events while the solver runs flat out and the view redraws at
+// 30 Hz: how late a 10 ms timer fires is measured and its 90th percentile asserted under 100 ms
+// (expected: a few ms on 2 cores with llvmpipe). Frame time and throughput are reported only.
+void tst_Gui::eventLoopStaysResponsiveWhileRunning() {
+    type("chain.automata", "20000");
+    type("solver.end_time", "1000000");
+    QSignalSpy snapshots(run(), &RunController::snapshotTaken);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return snapshots.count() >= 2; }));
+    EventLoopProbe probe;
+    const long frames0 = window_->viewPanel()->view()->framesPainted();
+    probe.start();
+    QTest::qWait(2000);
+    probe.stop();
+    const long frames = window_->viewPanel()->view()->framesPainted() - frames0;
+    qInfo("event-loop latency: mean %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms (%zu samples); "
+          "%ld frames in 2 s, last frame %.2f ms; solver %.3g automaton-steps/s",
+          probe.meanMs(), probe.percentileMs(90), probe.percentileMs(99), probe.maxMs(),
+          probe.samples(), frames, window_->viewPanel()->view()->lastFrameSeconds() * 1e3,
+          snap().automatonStepsPerSecond);
+    QVERIFY(probe.samples() > 20);
+    QVERIFY2(probe.percentileMs(90) < 100.0, qPrintable(QString::number(probe.percentileMs(90))));
+    QVERIFY(frames > 5);
+}
+
+void tst_Gui::offscreenCommandLine() {
+    const QString scene = MCA_SOURCE_DIR "/resources/scenes/chain-linear.json";
+    const QString out = dir_.filePath("offscreen.png");
+    auto studio = [&](const QStringList& args, QString* err = nullptr) {
+        QProcess p;
+        p.start(MCA_STUDIO_PATH, args);
+        if (!p.waitForFinished(60000)) return -1;
+        if (err) *err = QString::fromUtf8(p.readAllStandardError());
+        return p.exitCode();
+    };
+    const QStringList base = {"--offscreen", scene, "--export-image", out, "--at-time", "5e-6",
+                              "--size", "640x240"};
+    QString err;
+    QCOMPARE(studio(base, &err), 0);
+    QImage image(out);
+    QCOMPARE(image.size(), QSize(640, 240));
+    QSet<QRgb> colours;
+    for (int x = 0; x < image.width(); ++x) colours.insert(image.pixel(x, 120));
+    QVERIFY(colours.size() > 5);
+    const QDateTime written = QFileInfo(out).lastModified();
+
+    QCOMPARE(studio(base, &err), 2); // never overwrites without being told
+    QVERIFY2(err.contains("already exists"), qPrintable(err));
+    QCOMPARE(QFileInfo(out).lastModified(), written);
+    QCOMPARE(studio(base + QStringList{"--overwrite", "--field", "velocity_x"}, &err), 0);
+
+    QCOMPARE(studio({"--offscreen", scene, "--export-image", dir_.filePath("f.png"), "--field",
+                     "temperature"}, &err), 2);
+    QVERIFY2(err.contains("--field temperature: unknown field; allowed: body, material"), qPrintable(err));
+    QCOMPARE(studio({"--offscreen", scene, "--export-image", dir_.filePath("s.png"), "--set",
+                     "chain.automata=1"}, &err), 2);
+    QVERIFY2(err.contains("chain.automata = 1: out of range"), qPrintable(err));
+    QCOMPARE(studio({"--offscreen", scene, "--export-image", dir_.filePath("t.png"), "--at-time",
+                     "1"}, &err), 2);
+    QVERIFY2(err.contains("--at-time 1: out of range"), qPrintable(err));
+    QCOMPARE(studio({"--offscreen", scene, "--export-image", dir_.filePath("z.png"), "--size",
+                     "10x10"}, &err), 2);
+
+    const QString unstable = dir_.filePath("unstable.png");
+    QCOMPARE(studio({"--offscreen", scene, "--export-image", unstable, "--set",
+                     "chain.driven_velocity=10000"}, &err), 3);
+    QVERIFY2(err.contains("unstable:"), qPrintable(err));
+    QVERIFY(QFileInfo::exists(unstable)); // the last state is still pictured
+}
+
+int main(int argc, char** argv) {
+    prepareGraphics();
+    QApplication app(argc, argv);
+    QTemporaryDir settings;
+    QCoreApplication::setOrganizationName("MCA Studio tests");
+    QCoreApplication::setApplicationName("tst_Gui");
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings.path());
+    tst_Gui test;
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_Gui.moc"

@@ -274,12 +274,10 @@ void Simulation::stageAutomatonVolume() {
     auto& a = automata;
     const auto& p = pairs;
     const std::size_t n = a.size();
-    // A pair that broke open leaves its last S (q - q0) as an offset fading over about 20 steps:
-    // dropping it at once would jump eps_v, and sigma_m with it, by up to K'/6 (docs/physics-notes.md).
-    for (std::size_t k = 0; k < n; ++k) {
-        a.volOffset[k] *= 0.95;
-        a.volSum[k] = a.volOffset[k];
-    }
+    // A pair that broke open leaves its last S (q - q0) in the automaton's volume for good:
+    // dropping it would jump eps_v, and sigma_m with it, by up to K'/6 in one step (an impulse that
+    // drove the impact zone unstable), and fading it out would create energy (docs/physics-notes.md).
+    for (std::size_t k = 0; k < n; ++k) a.volSum[k] = a.volOffset[k];
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
         a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);

@@ -95,11 +95,13 @@ int workPrecision(const std::string& csvPath, bool quick) {
 
 } // namespace
 
-std::string suiteNames() { return "work-precision"; }
+std::string suiteNames() { return "work-precision, table1"; }
 
-int run(const std::string& name, const std::string& csvPath, bool quick) {
-    if (name.empty() || name == "work-precision") return workPrecision(csvPath, quick);
-    std::fprintf(stderr, "mca bench: unknown suite \"%s\"; allowed: %s\n", name.c_str(),
+int run(const Options& o) {
+    if (o.name == "work-precision") return workPrecision(o.csvPath, o.quick);
+    if (o.name == "table1") return table1(o);
+    if (o.name.empty()) return workPrecision(o.csvPath, o.quick); // table1 takes long: by name only
+    std::fprintf(stderr, "mca bench: unknown suite \"%s\"; allowed: %s\n", o.name.c_str(),
                  suiteNames().c_str());
     return 2;
 }

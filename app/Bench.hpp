@@ -3,12 +3,25 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace mca::bench {
 
+struct Options {
+    std::string name;       // suite; "" runs all
+    std::string csvPath;    // the table as CSV, if not empty
+    bool quick = false;     // fewer and smaller cases
+    // table1 only:
+    std::string scene;      // base scene (default: resources/scenes/penetration.json)
+    std::vector<std::string> overrides; // --set applied to the base scene
+    int seeds = 5;          // scatter seeds per thickness
+    int jobs = 0;           // runs in parallel (0: one per core)
+    std::string outDir = "out/bench-table1"; // each run's files, and fig5.csv
+};
+
 std::string suiteNames();
-// Runs suite `name` ("" runs all), prints its table, writes it as CSV to csvPath if not empty.
-// Returns the process exit code (2 for an unknown suite).
-int run(const std::string& name, const std::string& csvPath, bool quick);
+// Runs the suite, prints its table. Returns the process exit code (2 for an unknown suite).
+int run(const Options& options);
+int table1(const Options& options);
 
 } // namespace mca::bench

@@ -191,6 +191,14 @@ int main(int argc, char** argv) {
     bench->add_option("--csv", csvPath, "Also write the table as CSV to this file");
     bench->add_flag("--quick", quick, "Fewer and smaller cases (a smoke run)");
     bench->add_option("--threads", threads, "Solver threads")->check(CLI::Range(1, 1024));
+    mca::bench::Options benchOptions;
+    bench->add_option("--scene", benchOptions.scene, "table1: base scene (default: the penetration scene)");
+    bench->add_option("--set", benchOptions.overrides, "table1: override a field of the base scene");
+    bench->add_option("--seeds", benchOptions.seeds, "table1: scatter seeds per thickness")
+        ->check(CLI::Range(1, 1000));
+    bench->add_option("--jobs", benchOptions.jobs, "table1: runs in parallel (default: one per core)")
+        ->check(CLI::Range(1, 256));
+    bench->add_option("--out", benchOptions.outDir, "table1: directory for each run's files and fig5.csv");
 
     try {
         app.parse(argc, argv);
@@ -203,7 +211,12 @@ int main(int argc, char** argv) {
     try {
         if (*run) return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes);
         if (*validate) return cmdValidate(scenePath, overrides);
-        if (*bench) return mca::bench::run(benchName, csvPath, quick);
+        if (*bench) {
+            benchOptions.name = benchName;
+            benchOptions.csvPath = csvPath;
+            benchOptions.quick = quick;
+            return mca::bench::run(benchOptions);
+        }
     } catch (const mca::SceneError& e) {
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;

@@ -253,9 +253,11 @@ EnergyBalance Simulation::energy() const {
         if (config.manyBody)
             for (std::size_t k = 0; k < a.size(); ++k)
                 e.elastic += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+        // Linked pairs only: an unlinked pair's s and tau are capped by its contact law and do not
+        // measure stored energy.
         const auto& p = pairs;
         for (std::size_t k = 0; k < p.size(); ++k) {
-            if (!p.active[k]) continue;
+            if (!p.active[k] || p.state[k] != PairState::Linked) continue;
             const double Gi = materials[a.material[p.i[k]]].shearModulus;
             const double Gj = materials[a.material[p.j[k]]].shearModulus;
             e.elastic += p.area[k] * (p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4 * Gi) +
@@ -289,7 +291,7 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
     }
     const auto& p = pairs;
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
+        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double Gi = materials[a.material[p.i[k]]].shearModulus;
         const double Gj = materials[a.material[p.j[k]]].shearModulus;
         elastic[a.body[p.i[k]]] +=

@@ -449,11 +449,15 @@ void Simulation::homogeniseStress() {
 void Simulation::stagePlasticity() {
     homogeniseStress();
     auto& a = automata;
+    double work = 0.0;
     for (std::size_t k = 0; k < a.size(); ++k) {
         const MaterialModel& m = materials[a.material[k]];
         const double yield = a.xi[k] * m.yieldStress + m.hardeningModulus * a.epsP[k];
         const double sInt = a.vonMises[k];
         if (sInt > yield) {
+            // The deviatoric energy sigma_int^2 / 6G of the automaton above the yield surface is
+            // what the return dissipates.
+            work += a.volume0[k] * (sInt * sInt - yield * yield) / (6.0 * m.shearModulus);
             a.returnFactor[k] = yield / sInt;
             a.epsP[k] += (sInt - yield) / (3.0 * m.shearModulus + m.hardeningModulus);
             a.vonMises[k] = yield;
@@ -465,23 +469,13 @@ void Simulation::stagePlasticity() {
         }
     }
     auto& p = pairs;
-    double work = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
-        const std::int32_t i = p.i[k], j = p.j[k];
-        const double Mi = a.returnFactor[i], Mj = a.returnFactor[j];
-        if (Mi < 1.0) {
-            const double e = p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k];
-            work += p.area[k] * p.q0i[k] * e * (1.0 - Mi * Mi) / (4.0 * materials[a.material[i]].shearModulus);
-            p.sI[k] *= Mi;
-            p.tauI[k] *= Mi;
-        }
-        if (Mj < 1.0) {
-            const double e = p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k];
-            work += p.area[k] * p.q0j[k] * e * (1.0 - Mj * Mj) / (4.0 * materials[a.material[j]].shearModulus);
-            p.sJ[k] *= Mj;
-            p.tauJ[k] *= Mj;
-        }
+        const double Mi = a.returnFactor[p.i[k]], Mj = a.returnFactor[p.j[k]];
+        p.sI[k] *= Mi;
+        p.tauI[k] *= Mi;
+        p.sJ[k] *= Mj;
+        p.tauJ[k] *= Mj;
     }
     plasticWork_ += work;
 }
@@ -559,7 +553,15 @@ void Simulation::stagePairForces2D() {
             const double stiff = 0.5 * (ci.response.tangent(a.epsV[i]) + cj.response.tangent(a.epsV[j]) +
                                         4.0 * (ci.shearModulus + cj.shearModulus) / 3.0);
             const double h = p.r[k] - p.r0[k];
-            sigma = std::min(std::max(sigma, stiff * h / p.r0[k]), 0.0);
+            const double capped = std::min(std::max(sigma, stiff * h / p.r0[k]), 0.0);
+            if (capped != sigma) {
+                // Keep the sides consistent with the force the contact carries, so that s does not
+                // grow without bound behind the cap (it would count as stored and plastic energy).
+                const double shift = capped - sigma;
+                p.sI[k] += shift;
+                p.sJ[k] += shift;
+                sigma = capped;
+            }
             const double cap = mu * -sigma;
             if (std::abs(tau) > cap) {
                 const double f = std::abs(tau) > 0.0 ? cap / std::abs(tau) : 0.0;

@@ -1,0 +1,241 @@
+// `mca bench table1`: the seed's Table 1 (VALIDATION.md 5). The penetration scene at plate
+// thicknesses 15-40 mm, several strength-scatter seeds each, run in parallel (one run per core, each
+// single-threaded); prints the mean and spread of dU/U0 and dl/l0 beside the seed's MCA row and the
+// 25 mm experiment, writes every run's files under --out, the table as CSV (--csv) and the rod
+// velocity-time histories (the seed's Fig. 5) as <out>/fig5.csv.
+#include "Bench.hpp"
+
+#include "mca/Run.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace mca::bench {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Case {
+    double thickness; // m
+    std::uint64_t seed;
+    fs::path dir;
+    // Results.
+    bool ok = false;
+    std::string message;
+    double dU = NAN, dl = NAN, wall = NAN, rate = NAN, deflection = NAN, entryLip = NAN,
+           exitLip = NAN;
+    bool perforated = false;
+    std::vector<double> t, u; // rod velocity history
+};
+
+// Seed MCA row of Table 1, by thickness in mm.
+double seedVelocity(int mm) {
+    switch (mm) {
+    case 15: return 0.04; case 20: return 0.05; case 25: return 0.06;
+    case 30: return 0.08; case 35: return 0.10; case 40: return 0.12;
+    }
+    return NAN;
+}
+double seedLength(int mm) {
+    switch (mm) {
+    case 15: return 0.20; case 20: return 0.21; case 25: return 0.23;
+    case 30: return 0.26; case 35: return 0.30; case 40: return 0.39;
+    }
+    return NAN;
+}
+
+void readHistory(const fs::path& file, Case& c) {
+    std::ifstream in(file);
+    std::string line;
+    if (!std::getline(in, line)) return;
+    std::vector<std::string> names;
+    {
+        std::stringstream ss(line);
+        std::string n;
+        while (std::getline(ss, n, ',')) names.push_back(n);
+    }
+    const auto col = std::find(names.begin(), names.end(), "rod_velocity_m_s") - names.begin();
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::string cell;
+        double t = NAN, u = NAN;
+        for (std::ptrdiff_t k = 0; std::getline(ss, cell, ','); ++k) {
+            if (k == 0) t = std::stod(cell);
+            if (k == col) u = std::stod(cell);
+        }
+        c.t.push_back(t);
+        c.u.push_back(u);
+    }
+}
+
+double interpolate(const std::vector<double>& t, const std::vector<double>& v, double at) {
+    if (t.empty() || at < t.front() || at > t.back()) return NAN;
+    const auto it = std::lower_bound(t.begin(), t.end(), at);
+    const auto k = static_cast<std::size_t>(it - t.begin());
+    if (k == 0) return v[0];
+    const double f = (at - t[k - 1]) / (t[k] - t[k - 1]);
+    return v[k - 1] + f * (v[k] - v[k - 1]);
+}
+
+void meanSd(const std::vector<double>& x, double& mean, double& sd) {
+    mean = 0;
+    for (double v : x) mean += v;
+    mean /= static_cast<double>(x.size());
+    sd = 0;
+    for (double v : x) sd += (v - mean) * (v - mean);
+    sd = x.size() > 1 ? std::sqrt(sd / static_cast<double>(x.size() - 1)) : 0.0;
+}
+
+} // namespace
+
+int table1(const Options& o) {
+    const std::string scenePath =
+        o.scene.empty() ? std::string(MCA_RESOURCE_DIR) + "/scenes/penetration.json" : o.scene;
+    const SceneDesc base = loadScene(scenePath, o.overrides); // SceneError reaches main: exit 2
+    const std::vector<int> mm = o.quick ? std::vector<int>{15, 40} : std::vector<int>{15, 20, 25, 30, 35, 40};
+    const int seeds = o.quick ? std::min(o.seeds, 2) : o.seeds;
+    std::vector<Case> cases;
+    for (int t : mm)
+        for (int s = 1; s <= seeds; ++s) {
+            Case c;
+            c.thickness = t * 1e-3;
+            c.seed = static_cast<std::uint64_t>(s);
+            c.dir = fs::path(o.outDir) / ("T" + std::to_string(t) + "mm-seed" + std::to_string(s));
+            cases.push_back(std::move(c));
+        }
+    const unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs)
+                                     : std::max(1u, std::thread::hardware_concurrency());
+    std::printf("table1: %s, %zu runs (%zu thicknesses x %d seeds), %u at a time, files in %s\n",
+                scenePath.c_str(), cases.size(), mm.size(), seeds, jobs, o.outDir.c_str());
+    std::fflush(stdout);
+
+    std::atomic<std::size_t> next{0};
+    std::mutex printMutex;
+    auto worker = [&] {
+        for (std::size_t k; (k = next++) < cases.size();) {
+            Case& c = cases[k];
+            SceneDesc s = base;
+            s.penetration.plates.front().thickness = c.thickness;
+            s.solver.seed = c.seed;
+            RunOptions ro;
+            ro.outDir = c.dir.string();
+            ro.overwrite = true;
+            try {
+                const RunReport r = runScene(s, ro);
+                const auto& j = r.summary;
+                c.ok = r.status == RunReport::Status::Completed;
+                c.message = r.message;
+                c.dU = j["velocity_drop_ratio"].get<double>();
+                c.dl = j["length_loss_ratio"].get<double>();
+                c.wall = j["wall_seconds"].get<double>();
+                c.rate = j["automaton_steps_per_second"].get<double>();
+                c.perforated = j["perforated"].get<bool>();
+                c.deflection = j["max_lateral_deflection"].get<double>();
+                c.entryLip = j["entry_lip_height"].get<double>();
+                c.exitLip = j["exit_lip_height"].get<double>();
+                readHistory(c.dir / "history.csv", c);
+            } catch (const std::exception& e) {
+                c.message = e.what();
+            }
+            std::lock_guard lock(printMutex);
+            std::printf("  %2.0f mm seed %llu: dU/U0 %.4f  dl/l0 %.4f  %s  %.1f s  %s\n",
+                        c.thickness * 1e3, static_cast<unsigned long long>(c.seed), c.dU, c.dl,
+                        c.perforated ? "perforated" : "stopped", c.wall, c.message.c_str());
+            std::fflush(stdout);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < jobs; ++k) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+
+    std::printf("\n%-6s %-17s %-8s %-17s %-8s %-11s %-12s %-10s %-10s %-9s\n", "mm", "dU/U0 mean+-sd",
+                "seed MCA", "dl/l0 mean+-sd", "seed MCA", "perforated", "deflect mm", "entry mm",
+                "exit mm", "wall s");
+    std::ofstream csv;
+    if (!o.csvPath.empty()) {
+        csv.open(o.csvPath);
+        csv << "thickness_m,seeds,velocity_drop_ratio_mean,velocity_drop_ratio_sd,seed_mca_velocity_drop_ratio,"
+               "length_loss_ratio_mean,length_loss_ratio_sd,seed_mca_length_loss_ratio,perforated_runs,"
+               "max_lateral_deflection_mean_m,entry_lip_height_mean_m,exit_lip_height_mean_m,wall_seconds_mean,"
+               "automaton_steps_per_second_mean\n";
+    }
+    std::vector<double> meanU;
+    int failures = 0;
+    for (int t : mm) {
+        std::vector<double> dU, dl, defl, entry, exitL, wall, rate;
+        int perforated = 0;
+        for (const Case& c : cases) {
+            if (std::lround(c.thickness * 1e3) != t) continue;
+            if (!c.ok) {
+                ++failures;
+                continue;
+            }
+            dU.push_back(c.dU);
+            dl.push_back(c.dl);
+            defl.push_back(c.deflection);
+            entry.push_back(c.entryLip);
+            exitL.push_back(c.exitLip);
+            wall.push_back(c.wall);
+            rate.push_back(c.rate);
+            perforated += c.perforated;
+        }
+        if (dU.empty()) continue;
+        double mu, su, ml, sl, md, sd0, me, se, mx, sx, mw, sw, mr, sr;
+        meanSd(dU, mu, su);
+        meanSd(dl, ml, sl);
+        meanSd(defl, md, sd0);
+        meanSd(entry, me, se);
+        meanSd(exitL, mx, sx);
+        meanSd(wall, mw, sw);
+        meanSd(rate, mr, sr);
+        meanU.push_back(mu);
+        std::printf("%-6d %.4f +- %.4f  %-8.2f %.4f +- %.4f  %-8.2f %d/%-9zu %-12.2f %-10.2f %-10.2f %-9.1f\n",
+                    t, mu, su, seedVelocity(t), ml, sl, seedLength(t), perforated, dU.size(),
+                    md * 1e3, me * 1e3, mx * 1e3, mw);
+        if (csv)
+            csv << t * 1e-3 << ',' << dU.size() << ',' << mu << ',' << su << ',' << seedVelocity(t)
+                << ',' << ml << ',' << sl << ',' << seedLength(t) << ',' << perforated << ',' << md
+                << ',' << me << ',' << mx << ',' << mw << ',' << mr << '\n';
+    }
+    std::printf("25 mm: experiment (Fomin et al. 1999) 0.05 / 0.24; EPIC (Johnson et al. 1990) 0.02 / 0.19\n");
+    bool monotone = true, convex = true;
+    for (std::size_t k = 1; k < meanU.size(); ++k) monotone &= meanU[k] > meanU[k - 1];
+    for (std::size_t k = 2; k < meanU.size(); ++k)
+        convex &= meanU[k] - meanU[k - 1] >= meanU[k - 1] - meanU[k - 2] - 1e-3;
+    std::printf("dU/U0 monotone in thickness: %s; final velocity falling faster than linearly: %s\n",
+                monotone ? "yes" : "no", convex ? "yes" : "no");
+
+    // Fig. 5: mean rod velocity over the seeds, every 0.5 us, one column per thickness.
+    std::ofstream fig(fs::path(o.outDir) / "fig5.csv");
+    fig << "time_s";
+    for (int t : mm) fig << ",rod_velocity_" << t << "mm_m_s";
+    fig << '\n';
+    for (double at = 0.0; at <= base.solver.endTime + 1e-12; at += 0.5e-6) {
+        fig << at;
+        for (int t : mm) {
+            double sum = 0;
+            int n = 0;
+            for (const Case& c : cases) {
+                if (std::lround(c.thickness * 1e3) != t || !c.ok) continue;
+                const double v = interpolate(c.t, c.u, at);
+                if (std::isfinite(v)) sum += v, ++n;
+            }
+            fig << ',' << (n ? sum / n : NAN);
+        }
+        fig << '\n';
+    }
+    std::printf("fig5: %s\n", (fs::path(o.outDir) / "fig5.csv").c_str());
+    if (failures) std::printf("%d runs did not complete (see their summary.json)\n", failures);
+    return failures ? 3 : 0;
+}
+
+} // namespace mca::bench

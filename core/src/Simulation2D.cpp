@@ -274,14 +274,28 @@ void Simulation::stageAutomatonVolume() {
     auto& a = automata;
     const auto& p = pairs;
     const std::size_t n = a.size();
-    // A pair that broke open leaves its last S (q - q0) in the automaton's volume for good:
-    // dropping it would jump eps_v, and sigma_m with it, by up to K'/6 in one step (an impulse that
-    // drove the impact zone unstable), and fading it out would create energy (docs/physics-notes.md).
-    for (std::size_t k = 0; k < n; ++k) a.volSum[k] = a.volOffset[k];
+    std::fill(a.volSum.begin(), a.volSum.end(), 0.0);
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
         a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);
         a.volSum[p.j[k]] += p.area[k] * (p.qj[k] - p.q0j[k]);
+    }
+    // A pair that broke open leaves its last S (q - q0) > 0 in the automaton's volume: dropping it
+    // at once would jump eps_v, and sigma_m with it, by up to K'/6 in one step (an impulse that drove
+    // the impact zone unstable). The offset fades by 10 % a step while it keeps the automaton in
+    // tension, never past eps_v = 0, and the strain energy it releases is booked as fracture
+    // energy (docs/physics-notes.md); it never adds compression, so it never creates energy.
+    for (std::size_t k = 0; k < n; ++k) {
+        if (a.volOffset[k] <= 0.0) continue;
+        const double before = a.volSum[k] + a.volOffset[k];
+        if (before > 0.0) {
+            const double faded = std::max(0.9 * a.volOffset[k], -a.volSum[k]);
+            const VolumeResponse& law = materials[a.material[k]].response;
+            const double om = a.volume0[k];
+            fractureWork_ += om * (law.energy(before / om) - law.energy((a.volSum[k] + faded) / om));
+            a.volOffset[k] = std::max(0.0, faded);
+        }
+        a.volSum[k] += a.volOffset[k];
     }
     const double d = config.referenceSize;
     const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
@@ -348,7 +362,7 @@ void Simulation::stageHourglass() {
         f[6] += gx * e; f[7] += gy * e; f[8] += gxy * e;
     };
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
+        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double nx = p.nx[k], ny = p.ny[k];
         const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
         accumulate(p.i[k], gx, gy, gxy, p.qi[k] / p.q0i[k] - 1.0);
@@ -372,7 +386,7 @@ void Simulation::stageHourglass() {
     }
     const double h = config.hourglass;
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) {
+        if (!p.active[k] || p.state[k] != PairState::Linked) {
             p.hgI[k] = p.hgJ[k] = 0.0;
             continue;
         }
@@ -422,7 +436,9 @@ void Simulation::homogeniseStress() {
     std::fill(a.dyy.begin(), a.dyy.end(), 0.0);
     std::fill(a.dxy.begin(), a.dxy.end(), 0.0);
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
+        // Linked pairs only: a contact's s and tau are the state of its contact law (capped at the
+        // overlap's elastic force and by friction), not part of the automaton's stress.
+        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double nx = p.nx[k], ny = p.ny[k], tx = -ny, ty = nx;
         const double nnxx = nx * nx, nnyy = ny * ny, nnxy = nx * ny;
         const double ntxx = nx * tx, ntyy = ny * ty, ntxy = 0.5 * (nx * ty + ny * tx);
@@ -470,7 +486,7 @@ void Simulation::stagePlasticity() {
     }
     auto& p = pairs;
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
+        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double Mi = a.returnFactor[p.i[k]], Mj = a.returnFactor[p.j[k]];
         p.sI[k] *= Mi;
         p.tauI[k] *= Mi;

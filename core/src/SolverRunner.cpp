@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <sys/resource.h>
+#include <unistd.h>
 #include <exception>
 #include <optional>
 
@@ -167,6 +169,8 @@ void SolverRunner::publish(const Simulation* sim) {
 }
 
 void SolverRunner::threadMain(std::stop_token stop) {
+    if (options_.niceness > 0) // per thread on Linux: PRIO_PROCESS with the thread's id
+        setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), std::min(options_.niceness, 19));
     std::unique_ptr<Simulation> sim;
     // Ends the run: the final snapshot, then the flag readers may poll. `message` replaces the
     // current one (a warning, or none) when given.

@@ -49,6 +49,10 @@ struct RunnerOptions {
     double seriesInterval = -1.0;
     bool startPaused = false;                 // build, publish t = 0, then wait for resume/step
     double pauseAtTime = std::numeric_limits<double>::infinity(); // s; pause once time >= this
+    // Nice value of the solver thread (Linux, 0..19; 0 leaves it alone). A GUI on few cores
+    // raises it so that its own thread (and the X server and llvmpipe) get the CPU when they need
+    // it; the solver still has every cycle they leave.
+    int niceness = 0;
 };
 
 class SolverRunner {

@@ -329,7 +329,10 @@ void Simulation::checkEnergy() {
 void Simulation::stop(Instability::Kind kind, std::int64_t automaton, std::string quantity,
                       double value, double at) {
     if (instability_) return;
-    instability_ = Instability{kind, automaton, steps_, at, std::move(quantity), value};
+    // Found inside a step (at = time + dt): that step's number is steps_ + 1; found after it (the
+    // energy check, at = time): steps_.
+    const std::int64_t step = at > time_ ? steps_ + 1 : steps_;
+    instability_ = Instability{kind, automaton, step, at, std::move(quantity), value};
 }
 
 } // namespace mca

@@ -82,6 +82,10 @@ private slots:
     void sameSeedSameBits();
     void straightWithoutScatterBentWithIt();
     void stageListIsComplete();
+    void scatterDistributions_data();
+    void scatterDistributions();
+    void spacedArmourAndObliquity();
+    void absorbingEdgesReflectLess();
 };
 
 // A 10 mm plate at 1520 m/s is perforated; the rod loses speed and length, the plate material is
@@ -138,6 +142,110 @@ void tst_Penetration::stageListIsComplete() {
     const auto elasticSim = buildSimulation(elastic);
     for (const auto& st : elasticSim->stages) few << st.name;
     QVERIFY(!few.contains("plasticity") && !few.contains("fracture"));
+}
+
+void tst_Penetration::scatterDistributions_data() {
+    QTest::addColumn<int>("kind");
+    QTest::addColumn<double>("width");
+    QTest::addColumn<double>("sd");  // expected standard deviation of xi
+    QTest::newRow("uniform 0.1") << int(MaterialDesc::Scatter::Uniform) << 0.1 << 0.1 / std::sqrt(3.0);
+    QTest::newRow("normal 0.05") << int(MaterialDesc::Scatter::Normal) << 0.05 << 0.05 * 0.986; // 3-sigma cut
+    // Weibull modulus m: CV = sqrt(Gamma(1+2/m)/Gamma(1+1/m)^2 - 1)
+    const double m = 12.0;
+    const double cv = std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1);
+    QTest::newRow("weibull 12") << int(MaterialDesc::Scatter::Weibull) << m << cv;
+}
+
+// PHYSICS.md 4.3: the plate's multipliers have mean 1 and the distribution's spread; the rod,
+// unscattered, keeps xi = 1.
+void tst_Penetration::scatterDistributions() {
+    QFETCH(int, kind);
+    QFETCH(double, width);
+    QFETCH(double, sd);
+    SceneDesc s = smallPenetration(true, 3);
+    MaterialDesc& plate = s.materials.at(s.penetration.plates.front().material);
+    plate.scatter = static_cast<MaterialDesc::Scatter>(kind);
+    plate.scatterWidth = width;
+    const auto sim = buildSimulation(s);
+    double sum = 0, sum2 = 0, n = 0;
+    for (std::size_t k = 0; k < sim->automata.size(); ++k) {
+        const double xi = sim->automata.xi[k];
+        if (sim->automata.body[k] != 0) {
+            QCOMPARE(xi, 1.0);
+            continue;
+        }
+        sum += xi;
+        sum2 += xi * xi;
+        n += 1;
+    }
+    const double mean = sum / n, measured = std::sqrt(sum2 / n - mean * mean);
+    QVERIFY2(std::abs(mean - 1.0) < 3.0 * sd / std::sqrt(n) + 1e-3, qPrintable(QString::number(mean)));
+    QVERIFY2(std::abs(measured / sd - 1.0) < 0.1, qPrintable(QString("sd %1, expected %2").arg(measured).arg(sd)));
+}
+
+// Several plates with a gap (spaced armour) and an oblique rod: the rod perforates both thin
+// plates, and at 30 degrees obliquity it flies along its axis and bends away from the normal.
+void tst_Penetration::spacedArmourAndObliquity() {
+    SceneDesc s = smallPenetration(false, 1);
+    s.penetration.plates.front().thickness = 0.005;
+    PlateDesc second = s.penetration.plates.front();
+    second.gap = 0.01;
+    s.penetration.plates.push_back(second);
+    s.solver.endTime = 40e-6;
+    const Outcome two = run(s);
+    QVERIFY(!two.stopped);
+    QVERIFY(two.m.perforated);
+    QVERIFY(two.m.velocityDropRatio > 0.0);
+    s.penetration.rod.obliquity = 30.0;
+    s.penetration.plates.front().width = s.penetration.plates.back().width = 0.1;
+    auto sim = buildSimulation(s);
+    const auto& a = sim->automata;
+    const std::uint16_t rod = static_cast<std::uint16_t>(s.penetration.plates.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a.body[k] != rod) continue;
+        QVERIFY(std::abs(a.vx[k] - 1520.0 * 0.5) < 1e-9 && std::abs(a.vy[k] + 1520.0 * std::sqrt(0.75)) < 1e-9);
+    }
+    const Outcome oblique = run(s);
+    QVERIFY(!oblique.stopped);
+    QVERIFY(oblique.m.velocityDropRatio > two.m.velocityDropRatio); // a longer path through the plates
+}
+
+// PHYSICS.md 4.2: a Lysmer-Kuhlemeyer edge absorbs what a free edge reflects. A pulse of outward
+// horizontal velocity in the middle of the plate (the rod at rest, away) runs to the lateral edges
+// at normal incidence; after it has reached them the free plate keeps its energy, the absorbing
+// one loses most of it.
+void tst_Penetration::absorbingEdgesReflectLess() {
+    auto plateEnergy = [](EdgeDesc::Kind kind, double& initial) {
+        SceneDesc s = smallPenetration(false, 1);
+        s.solver.fracture = false;
+        s.solver.plasticity = false;
+        s.penetration.rod.velocity = 0.0;
+        s.penetration.rod.standoff = 0.01;
+        s.penetration.edges.kind = kind;
+        s.solver.viscosity = {0.0, 0.0, 0.0};
+        auto sim = buildSimulation(s);
+        auto& a = sim->automata;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            if (a.body[k] != 0) continue;
+            const double x = a.x[k] / 2e-3;
+            a.vx[k] = 10.0 * x * std::exp(-x * x);
+        }
+        sim->initialise();
+        std::vector<double> ke, el;
+        sim->energyByBody(ke, el);
+        initial = ke[0] + el[0];
+        const double cl = 5885.0, tEnd = 3.0 * 0.03 / cl; // three times to the edges
+        while (sim->time() < tEnd && !sim->stopped()) sim->step();
+        sim->energyByBody(ke, el);
+        return ke[0] + el[0];
+    };
+    double e0Free, e0Abs;
+    const double freeEdges = plateEnergy(EdgeDesc::Kind::Free, e0Free);
+    const double absorbing = plateEnergy(EdgeDesc::Kind::Absorbing, e0Abs);
+    qInfo("plate energy after the pulse reached the edges: free %.3g of %.3g J, absorbing %.3g of %.3g J",
+          freeEdges, e0Free, absorbing, e0Abs);
+    QVERIFY(freeEdges > 0.8 * e0Free);
+    QVERIFY(absorbing < 0.5 * e0Abs);
 }
 
 QTEST_APPLESS_MAIN(tst_Penetration)

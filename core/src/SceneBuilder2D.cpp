@@ -324,7 +324,10 @@ void buildPenetration(const SceneDesc& scene, Simulation& sim) {
                 xmin = std::min(xmin, a.x[k]);
                 xmax = std::max(xmax, a.x[k]);
             }
-            const double band = (pen.edges.layers - 0.5) * d + 1e-9 * d;
+            // A Lysmer edge is one layer (more would add impedance and reflect); the damped edge
+            // covers `layers` columns.
+            const int layers = pen.edges.kind == EdgeDesc::Kind::Absorbing ? 1 : pen.edges.layers;
+            const double band = (layers - 0.5) * d + 1e-9 * d;
             const std::uint8_t flag =
                 pen.edges.kind == EdgeDesc::Kind::Damped ? kEdgeDamped : kEdgeAbsorbing;
             for (std::size_t k = range.first; k < range.first + range.count; ++k)

@@ -16,12 +16,16 @@ struct Options {
     std::vector<std::string> overrides; // --set applied to the base scene
     int seeds = 5;          // scatter seeds per thickness
     int jobs = 0;           // runs in parallel (0: one per core)
-    std::string outDir = "out/bench-table1"; // each run's files, and fig5.csv
+    // Each run's files (and table1's fig5.csv); "" is the suite's default, out/bench-<suite>.
+    std::string outDir;
+    // stability only:
+    int randomScenes = 0; // random scenes (0: 1000, or 50 with --quick)
 };
 
 std::string suiteNames();
 // Runs the suite, prints its table. Returns the process exit code (2 for an unknown suite).
 int run(const Options& options);
 int table1(const Options& options);
+int stability(const Options& options);
 
 } // namespace mca::bench

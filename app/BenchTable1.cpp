@@ -97,7 +97,9 @@ void meanSd(const std::vector<double>& x, double& mean, double& sd) {
 
 } // namespace
 
-int table1(const Options& o) {
+int table1(const Options& options) {
+    Options o = options;
+    if (o.outDir.empty()) o.outDir = "out/bench-table1";
     const std::string scenePath =
         o.scene.empty() ? std::string(MCA_RESOURCE_DIR) + "/scenes/penetration.json" : o.scene;
     const SceneDesc base = loadScene(scenePath, o.overrides); // SceneError reaches main: exit 2

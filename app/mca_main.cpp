@@ -2,7 +2,7 @@
 //
 //   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
 //   mca validate SCENE.json [--set KEY=VALUE ...]
-//   mca bench [NAME] [--csv FILE] [--quick]
+//   mca bench [NAME] [--csv FILE] [--quick] [--out DIR]
 //
 // Exit codes: 0 success, 2 invalid input (the message names the field), 3 the run became unstable
 // (the message says where and when; the files written so far stay valid).
@@ -198,7 +198,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     bench->add_option("--jobs", benchOptions.jobs, "table1: runs in parallel (default: one per core)")
         ->check(CLI::Range(1, 256));
-    bench->add_option("--out", benchOptions.outDir, "table1: directory for each run's files and fig5.csv");
+    bench->add_option("--out", benchOptions.outDir,
+                      "table1, stability: directory for each run's files (default out/bench-NAME)");
+    bench->add_option("--scenes", benchOptions.randomScenes,
+                      "stability: random scenes (default 1000, 50 with --quick)")
+        ->check(CLI::Range(1, 10000000));
 
     try {
         app.parse(argc, argv);
@@ -221,6 +225,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;
     } catch (const mca::RunSetupError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitInvalid;
+    } catch (const std::invalid_argument& e) { // a valid scene the lattice builder cannot hold
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;
     } catch (const std::exception& e) {

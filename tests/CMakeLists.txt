@@ -28,6 +28,7 @@ mca_add_test(tst_Penetration LABEL core)
 mca_add_test(tst_Cli LABEL core)
 add_dependencies(tst_Cli mca)
 mca_add_test(tst_SolverRunner LABEL core)
+mca_add_test(tst_Stability LABEL core)
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (DESIGN.md traps: a shown QOpenGLWidget crashes Qt 6.4 under the
@@ -45,6 +46,8 @@ if(MCA_BUILD_GUI)
   add_dependencies(tst_Gui mca-studio)
   add_test(NAME tst_Gui
            COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Gui>)
-  set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240
+  # RUN_SERIAL: it measures the event loop's latency while its solver runs; sharing the two cores
+  # with other tests would measure them instead.
+  set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240 RUN_SERIAL TRUE
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 endif()

@@ -111,8 +111,7 @@ void writeEnergy(std::FILE* f, const Simulation& sim) {
                  e.boundaryWork, e.relativeError());
 }
 
-void summarizeEnergy(nlohmann::json& s, const Simulation& sim) {
-    const EnergyBalance e = sim.energy();
+void summarizeEnergy(nlohmann::json& s, const EnergyBalance& e) {
     s["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
                    {"viscous_dissipation", e.viscous}, {"plastic_dissipation", e.plastic},
                    {"fracture_dissipation", e.fracture}, {"edge_damping", e.damping},
@@ -318,7 +317,12 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     const auto wallStart = Clock::now();
     prepareOutputDir(options.outDir, options.overwrite);
 
-    auto sim = buildSimulation(scene);
+    std::unique_ptr<Simulation> sim;
+    try {
+        sim = buildSimulation(scene);
+    } catch (const std::invalid_argument& e) { // a valid scene the lattice cannot hold
+        throw RunSetupError(e.what());
+    }
     const double endTime = scene.solver.endTime;
     const double estimatedSteps = endTime / sim->dt();
     if (estimatedSteps > scene.solver.maxStepsGuard) {
@@ -338,9 +342,13 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
 
     PartialFile history, profiles;
     std::int64_t lastRowStep = -1;
+    // The energy balance of the last state known to be whole, for the summary of a run stopped by
+    // a non-finite value (whose state is then half-updated).
+    EnergyBalance lastEnergy = sim->energy();
     auto writeHistoryRow = [&] {
         if (!history.isOpen() || lastRowStep == sim->steps()) return;
         lastRowStep = sim->steps();
+        lastEnergy = sim->energy();
         std::fprintf(history.get(), "%.9g,%lld,%.9g", sim->time(),
                      static_cast<long long>(sim->steps()), sim->dt());
         scenario->writeHistory(history.get(), *sim);
@@ -404,7 +412,11 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         if ((sim->steps() & 63) == 0) progress(false);
     }
     const double loopSeconds = std::chrono::duration<double>(Clock::now() - loopStart).count();
-    writeHistoryRow(); // the final state is always in the history
+    // The final state is always in the history, unless a non-finite value stopped the run inside a
+    // step: that state is half-updated, and the last row written (finite) stays the last one.
+    const bool brokenState =
+        sim->stopped() && sim->instability()->kind == Instability::Kind::NonFinite;
+    if (!brokenState) writeHistoryRow();
     progress(true);
 
     RunReport report;
@@ -443,12 +455,13 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     s["seed"] = scene.solver.seed;
     scenario->summarize(s, *sim);
     s["capped_automata"] = sim->cappedAutomata();
-    summarizeEnergy(s, *sim);
+    summarizeEnergy(s, brokenState ? lastEnergy : sim->energy());
 
     if (files) {
         history.commit();
         profiles.commit();
-        if (scene.type != SceneType::Chain) writeAutomata(dir / "automata.csv", *sim);
+        if (scene.type != SceneType::Chain && !brokenState)
+            writeAutomata(dir / "automata.csv", *sim);
         writeWholeFile(dir / "summary.json", s.dump(2) + "\n");
     }
     return report;

@@ -264,7 +264,12 @@ void buildCompression(const SceneDesc& scene, Simulation& sim) {
     } else {
         pts = fillRectangle(0.0, 0.0, c.width, c.height, d, c.orientation);
     }
-    if (pts.size() < 4) throw std::invalid_argument("compression: the specimen holds fewer than 4 automata");
+    if (pts.size() < 4)
+        throw std::invalid_argument(
+            "compression.width x compression.height = " + std::to_string(c.width) + " x " +
+            std::to_string(c.height) + " m holds " + std::to_string(pts.size()) +
+            " automata of solver.automaton_size = " + std::to_string(d) +
+            " m; allowed: at least 4 (2 rows of 2)");
     addBody(sim, pts, mat, 0, d, period);
     finishPairs(sim, d);
     sim.bodyNames = {"specimen"};
@@ -313,7 +318,10 @@ void buildPenetration(const SceneDesc& scene, Simulation& sim) {
         const std::uint16_t mat = materialIndex(scene, sim, plate.material);
         const auto pts = fillRectangle(-0.5 * plate.width, top - plate.thickness, plate.width,
                                        plate.thickness, d, plate.orientation);
-        if (pts.empty()) throw std::invalid_argument("penetration.plates: a plate holds no automata");
+        if (pts.empty())
+            throw std::invalid_argument("penetration.plates." + std::to_string(p) +
+                                        ": holds no automata of solver.automaton_size = " +
+                                        std::to_string(d) + " m; allowed: at least 1 per side");
         const BodyRange range = addBody(sim, pts, mat, body++, d, 0.0);
         sim.bodyNames.push_back("plate " + std::to_string(p + 1));
         // Lateral edges: the outermost `layers` columns on both sides.

@@ -15,6 +15,7 @@ std::string Instability::message() const {
     case Kind::NonFinite: what = "non-finite value"; break;
     case Kind::VolumeCollapse: what = "automaton volume at or below zero"; break;
     case Kind::EnergyBlowUp: what = "energy blow-up"; break;
+    case Kind::Runaway: what = "automaton far outside the scene"; break;
     }
     char buf[320];
     std::snprintf(buf, sizeof buf, "unstable: %s at automaton %lld, t = %.6g s (step %lld): %s = %.6g",
@@ -75,7 +76,7 @@ void Simulation::stagePairResponse1D() {
                          config.referenceSize * config.referenceSize;
     const double cld = config.viscosity.linear * config.referenceSize;
     const std::size_t n = p.size();
-    double maxRate = 0.0, viscPower = 0.0;
+    double maxRate = 0.0, viscPower = 0.0, maxTangent = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         const double e = p.eps[k];
         const double rate = p.epsRate[k];
@@ -88,6 +89,7 @@ void Simulation::stagePairResponse1D() {
             qj = -mj.density * rate * (cq2d2 * rate - cld * mj.c0);
             maxRate = std::max(maxRate, -rate);
         }
+        maxTangent = std::max(maxTangent, mi.response.tangent(e) / mi.density);
         p.sigmaVisc[k] = 0.5 * (qi + qj);
         viscPower += p.sigmaVisc[k] * rate * p.area[k] * p.r0[k]; // >= 0: absorbed by the cell
         p.sigma[k] = 0.5 * (mi.response.stress(e) + mj.response.stress(e)) + p.sigmaVisc[k];
@@ -110,6 +112,9 @@ void Simulation::stagePairResponse1D() {
     }
     maxCompressionRate_ = maxRate;
     viscousPower_ = viscPower;
+    // As in 2D: a piston driving the first cells up the shock adiabat must not wait for the next
+    // scheduled dt update (at 1000 m/s the first cell reached K'/K ~ 3 within those steps).
+    if (maxTangent > 1.1 * stiffest1D_) updateTimeStep();
 }
 
 // PHYSICS.md 2.1 and 2.4, 1D mode: F_ij = S sigma n_ij with n_ij = +x; exact action-reaction.
@@ -221,6 +226,7 @@ void Simulation::updateTimeStep() {
         }
     }
     for (const auto& m : materials) maxC0 = std::max(maxC0, m.c0);
+    stiffest1D_ = maxC2;
     const double c = std::sqrt(maxC2);
     const double d0 = config.referenceSize;
     const double zeta = (config.viscosity.linear * maxC0 +
@@ -260,8 +266,8 @@ EnergyBalance Simulation::energy() const {
             if (!p.active[k] || p.state[k] != PairState::Linked) continue;
             const double Gi = materials[a.material[p.i[k]]].shearModulus;
             const double Gj = materials[a.material[p.j[k]]].shearModulus;
-            e.elastic += p.area[k] * (p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4 * Gi) +
-                                      p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4 * Gj));
+            e.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
+                                      p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
         }
     }
     e.viscous = viscousWork_;
@@ -294,10 +300,8 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double Gi = materials[a.material[p.i[k]]].shearModulus;
         const double Gj = materials[a.material[p.j[k]]].shearModulus;
-        elastic[a.body[p.i[k]]] +=
-            p.area[k] * p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4 * Gi);
-        elastic[a.body[p.j[k]]] +=
-            p.area[k] * p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4 * Gj);
+        elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi);
+        elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj);
     }
 }
 

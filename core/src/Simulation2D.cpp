@@ -77,6 +77,23 @@ void Simulation::stageContactSearch() {
         ymin = std::min(ymin, a.y[k]);
         ymax = std::max(ymax, a.y[k]);
     }
+    // A grid far larger than the automata need means something flew off (an instability the
+    // other checks have not caught yet): stop rather than allocate it.
+    const double spanCells = ((xmax - xmin) / cut + 1.0) * ((ymax - ymin) / cut + 1.0);
+    if (!(spanCells <= 64.0 * static_cast<double>(n) + 1e6)) {
+        std::size_t far = 0;
+        double worst = -1.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double r = std::abs(a.x[k] - a.x0[k]) + std::abs(a.y[k] - a.y0[k]);
+            if (!(r <= worst)) {
+                worst = r;
+                far = k;
+            }
+        }
+        stop(Instability::Kind::Runaway, static_cast<std::int64_t>(far), "displacement (m)", worst,
+             time_ + dt_);
+        return;
+    }
     const auto nxCells = static_cast<std::int64_t>((xmax - xmin) / cut) + 1;
     const auto nyCells = static_cast<std::int64_t>((ymax - ymin) / cut) + 1;
     const std::size_t cells = static_cast<std::size_t>(nxCells * nyCells);
@@ -253,9 +270,11 @@ void Simulation::stagePairKinematics2D() {
                               ? (a.sigmaM[j] + p.sJ[k] - 2.0 * Gj * a.dEpsV[j] * kThird) -
                                     (a.sigmaM[i] + p.sI[k] - 2.0 * Gi * a.dEpsV[i] * kThird)
                               : p.sJ[k] - p.sI[k]);
+        // Two sides without shear stiffness (shear_modulus 0 is allowed) have no split by G: they
+        // take the same strain (den would be 0 and the split 0/0, a NaN at the first step).
         const double den = 2.0 * Gi * aj + 2.0 * Gj * ai;
-        const double dEi = (2.0 * Gj * dh + aj * R) / den;
-        const double dEj = (2.0 * Gi * dh - ai * R) / den;
+        const double dEi = den > 0.0 ? (2.0 * Gj * dh + aj * R) / den : dh / (ai + aj);
+        const double dEj = den > 0.0 ? (2.0 * Gi * dh - ai * R) / den : dh / (ai + aj);
         p.dEpsI[k] = dEi;
         p.dEpsJ[k] = dEj;
         p.qi[k] += ai * dEi;
@@ -263,8 +282,8 @@ void Simulation::stagePairKinematics2D() {
         const double Rt = config.splitRelaxation * (p.tauJ[k] - p.tauI[k]);
         const double qi = p.qi[k], qj = p.qj[k];
         const double denT = 2.0 * Gi * qj + 2.0 * Gj * qi;
-        p.dGamI[k] = (2.0 * Gj * dl + qj * Rt) / denT;
-        p.dGamJ[k] = (2.0 * Gi * dl - qi * Rt) / denT;
+        p.dGamI[k] = denT > 0.0 ? (2.0 * Gj * dl + qj * Rt) / denT : dl / (qi + qj);
+        p.dGamJ[k] = denT > 0.0 ? (2.0 * Gi * dl - qi * Rt) / denT : dl / (qi + qj);
     }
 }
 
@@ -526,9 +545,8 @@ void Simulation::stageFracture() {
         ++brokenPairs_;
         ++a.broken[i];
         ++a.broken[j];
-        fractureWork_ += p.area[k] *
-                         (p.q0i[k] * (p.sI[k] * p.sI[k] + p.tauI[k] * p.tauI[k]) / (4.0 * mi.shearModulus) +
-                          p.q0j[k] * (p.sJ[k] * p.sJ[k] + p.tauJ[k] * p.tauJ[k]) / (4.0 * mj.shearModulus));
+        fractureWork_ += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], mi.shearModulus) +
+                                      p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus));
         p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
         if (p.r[k] >= p.r0[k]) { // open: no compression to carry
             p.active[k] = 0;
@@ -667,6 +685,9 @@ void Simulation::initialise2D() {
     for (std::size_t k = 0; k < n; ++k) nbrStart_[k + 1] += nbrStart_[k];
     nbrList_.assign(static_cast<std::size_t>(nbrStart_[n]), 0);
     std::vector<std::int32_t> fill(nbrStart_.begin(), nbrStart_.end() - 1);
+    // Counted afresh, so that initialise() may be called again after the state was changed
+    // through the API (a velocity field, a time-step factor).
+    std::fill(a.linked0.begin(), a.linked0.end(), std::uint8_t{0});
     for (std::size_t k = 0; k < latticePairs_; ++k) {
         nbrList_[static_cast<std::size_t>(fill[p.i[k]]++)] = p.j[k];
         nbrList_[static_cast<std::size_t>(fill[p.j[k]]++)] = p.i[k];

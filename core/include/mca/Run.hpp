@@ -8,7 +8,8 @@
 //   summary.json  the run's key results and cost, written last.
 // Each file is written under a ".partial" name and renamed when complete, so a file with its final
 // name is whole. After an instability the files hold everything up to the stop and summary.json
-// says "status": "unstable" with where, when and why.
+// says "status": "unstable" with where, when and why; after a non-finite value (a half-updated
+// state) the last history row is the last finite one and automata.csv is not written.
 #pragma once
 
 #include "mca/SceneDesc.hpp"

@@ -39,7 +39,7 @@ struct MaterialModel {
 };
 
 struct Instability {
-    enum class Kind { NonFinite, VolumeCollapse, EnergyBlowUp } kind;
+    enum class Kind { NonFinite, VolumeCollapse, EnergyBlowUp, Runaway } kind;
     std::int64_t automaton = -1; // index of the automaton where it was found
     std::int64_t step = 0;
     double time = 0.0;           // s
@@ -47,6 +47,12 @@ struct Instability {
     double value = 0.0;
     std::string message() const;
 };
+
+// Strain energy density (s^2 + tau^2)/4G of a pair side, J/m^3. A material without shear stiffness
+// (G = 0 is allowed) never builds up s or tau, and stores nothing: 0, not 0/0.
+inline double sideEnergyDensity(double s, double tau, double shearModulus) {
+    return shearModulus > 0.0 ? (s * s + tau * tau) / (4.0 * shearModulus) : 0.0;
+}
 
 struct EnergyBalance {
     double kinetic = 0.0;        // J (per unit thickness where 2D)
@@ -165,6 +171,7 @@ private:
     double sideStress(std::size_t k, bool sideJ) const; // sigma_i(j) or sigma_j(i), Pa
 
     double stiffestAtUpdate_ = 0.0; // max K'/rho over compressed automata at the last dt update
+    double stiffest1D_ = 0.0;       // the chain's max K'/rho over its cells at the last dt update
     std::int64_t brokenPairs_ = 0;
     std::size_t latticePairs_ = 0;
     double plasticWork_ = 0.0;     // J dissipated by the radial return

@@ -1,0 +1,167 @@
+// tst_Stability: the regressions of the stability study (issue 6, `mca bench stability`), fast.
+//
+// A scene built to go unstable stops cleanly: exit code 3, a message naming the automaton and the
+// time, and a history whose every row is finite up to the stop. Covered: the volume collapse of an
+// overdriven chain, the start-up collapse of the shock-adiabat chain at 1000 m/s with a time-step
+// factor near 1 (stable at the default 0.3), the linear chain's Courant limit (stable at C = 0.95,
+// unstable at 1.05), and a 2D material without shear stiffness (G = 0 is allowed), which wrote
+// NaN energies from t = 0 and stopped at its first step before the fix.
+#include "mca/Run.hpp"
+#include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+using namespace mca;
+
+namespace {
+
+SceneDesc chain(double u, double factor, ResponseLaw law = ResponseLaw::ShockAdiabat) {
+    SceneDesc s;
+    s.type = SceneType::Chain;
+    s.materials["steel"] = materialPresets().at("steel");
+    s.chain.automata = 200;
+    s.chain.material = "steel";
+    s.chain.drivenVelocity = u;
+    s.solver.response = law;
+    s.solver.timeStepFactor = factor;
+    s.solver.endTime = 1e-4;
+    s.output.historyInterval = 1e-7;
+    return s;
+}
+
+// Rows of history.csv and the number of cells that are not finite numbers.
+std::pair<int, int> historyRows(const QString& dir) {
+    std::ifstream in((dir + "/history.csv").toStdString());
+    std::string line;
+    std::getline(in, line);
+    int rows = 0, bad = 0;
+    while (std::getline(in, line)) {
+        ++rows;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) bad += !std::isfinite(std::strtod(cell.c_str(), nullptr));
+    }
+    return {rows, bad};
+}
+
+int nonFinite(const nlohmann::json& j) {
+    if (j.is_null()) return 1;
+    if (j.is_number_float()) return std::isfinite(j.get<double>()) ? 0 : 1;
+    int n = 0;
+    if (j.is_structured())
+        for (const auto& v : j) n += nonFinite(v);
+    return n;
+}
+
+void checkCleanStop(const SceneDesc& s, const char* kind) {
+    QTemporaryDir tmp;
+    RunOptions ro;
+    ro.outDir = tmp.path().toStdString();
+    const RunReport r = runScene(s, ro);
+    QCOMPARE(int(r.status), int(RunReport::Status::Unstable));
+    QCOMPARE(r.exitCode(), 3);
+    QVERIFY2(r.message.find(kind) != std::string::npos, r.message.c_str());
+    QVERIFY2(r.message.find("at automaton ") != std::string::npos, r.message.c_str());
+    QVERIFY2(r.message.find("t = ") != std::string::npos, r.message.c_str());
+    QCOMPARE(QString::fromStdString(r.summary["status"].get<std::string>()), QString("unstable"));
+    QVERIFY(std::isfinite(r.summary["energy_balance_error"].get<double>()));
+    const auto [rows, bad] = historyRows(tmp.path());
+    QVERIFY(rows >= 1);
+    QCOMPARE(bad, 0);
+    QVERIFY(QFile::exists(tmp.path() + "/summary.json"));
+}
+
+// Steps the scene at `factor` (set after building, as `mca bench stability` does).
+bool stableAt(const SceneDesc& s, double factor, int steps) {
+    auto sim = buildSimulation(s);
+    sim->config.timeStepFactor = factor;
+    sim->initialise();
+    for (int k = 0; k < steps && !sim->stopped(); ++k) sim->step();
+    return !sim->stopped() && std::abs(sim->energy().relativeError()) < 1e-2;
+}
+
+} // namespace
+
+class tst_Stability : public QObject {
+    Q_OBJECT
+
+private slots:
+    // A chain driven at 10 km/s with a soft material inverts its first cell within a few steps.
+    void volumeCollapseStopsCleanly() {
+        SceneDesc s = chain(1e4, 0.3);
+        s.materials["steel"].c0 = 500;
+        s.solver.cappedTangentRatio = 2;
+        checkCleanStop(s, "automaton volume at or below zero");
+    }
+
+    // The shock-adiabat chain at 1000 m/s: stable at the default factor; at 0.9 the first cell
+    // collapses at step 3 (the first dt comes from the unstrained K, and the piston drives that
+    // cell up the adiabat, K'/K about 3, before the dt update; measured limit 0.5-0.7).
+    // Found by the bench's random scenes. 0227: automata flew off and the contact grid was sized
+    // from their positions (std::length_error); the run now stops as a runaway, cleanly. 0874: a
+    // valid scene whose specimen holds 3 automata was refused by the builder with a plain
+    // exception (exit 1); it is now invalid input (RunSetupError, exit 2) naming the fields.
+    void randomSceneRegressions() {
+        const std::string dir = std::string(MCA_TEST_DATA_DIR) + "/stability/";
+        const RunReport r = runScene(loadScene(dir + "runaway-contact-grid.json"), {});
+        QCOMPARE(r.exitCode(), 3);
+        QVERIFY2(r.message.find("automaton") != std::string::npos, r.message.c_str());
+        try {
+            runScene(loadScene(dir + "specimen-too-small.json"), {});
+            QFAIL("a specimen of 3 automata ran");
+        } catch (const RunSetupError& e) {
+            QVERIFY2(std::string(e.what()).find("compression.width") != std::string::npos, e.what());
+        }
+    }
+
+    // Found by the stability bench: at 1000 m/s the piston drives the first cells to K'/K ~ 3
+    // before the scheduled dt update, and the chain was stable only up to C = 0.5. The dt now
+    // shrinks at once when K' outgrows it, so C = 0.9 runs; a piston at 10 km/s into a linear chain
+    // still inverts a cell and stops cleanly.
+    void overdrivenChainStopsCleanly() {
+        SceneDesc fast = chain(1000, 0.9);
+        fast.solver.endTime = 4e-5;
+        const RunReport r = runScene(fast, {});
+        QVERIFY2(r.status == RunReport::Status::Completed, r.message.c_str());
+        SceneDesc s = chain(10000, 0.3, ResponseLaw::Linear);
+        s.solver.endTime = 4e-5;
+        checkCleanStop(s, "unstable: ");
+    }
+
+    // PHYSICS.md 5: the linear chain's limit is Courant 1.
+    void linearChainCourantLimit() {
+        const SceneDesc s = chain(100, 0.3, ResponseLaw::Linear);
+        QVERIFY(stableAt(s, 0.95, 2000));
+        QVERIFY(!stableAt(s, 1.05, 2000));
+    }
+
+    // G = 0 (allowed by the scene format): the pair split by shear moduli was 0/0 and the side
+    // energy s^2/4G too, so the run wrote NaN energies and stopped at step 1.
+    void zeroShearModulusRuns() {
+        SceneDesc s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/compression.json");
+        s.compression.width = 2.5e-3;
+        s.compression.height = 5e-3;
+        s.materials["steel-4340"].shearModulus = 0.0;
+        s.solver.endTime = 0.5e-6;
+        s.output.historyInterval = 0.05e-6;
+        QTemporaryDir tmp;
+        RunOptions ro;
+        ro.outDir = tmp.path().toStdString();
+        const RunReport r = runScene(s, ro);
+        QVERIFY2(r.status == RunReport::Status::Completed, r.message.c_str());
+        QCOMPARE(nonFinite(r.summary["energy"]), 0);
+        QVERIFY(std::abs(r.summary["energy_balance_error"].get<double>()) < 0.05);
+        const auto [rows, bad] = historyRows(tmp.path());
+        QVERIFY(rows >= 5);
+        QCOMPARE(bad, 0);
+    }
+};
+
+QTEST_GUILESS_MAIN(tst_Stability)
+#include "tst_Stability.moc"

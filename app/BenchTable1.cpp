@@ -209,12 +209,35 @@ int table1(const Options& options) {
                 << ',' << me << ',' << mx << ',' << mw << ',' << mr << '\n';
     }
     std::printf("25 mm: experiment (Fomin et al. 1999) 0.05 / 0.24; EPIC (Johnson et al. 1990) 0.02 / 0.19\n");
-    bool monotone = true, convex = true;
+    // Monotone: every thickness slows the rod more than the thinner one. Faster than linear: the
+    // least-squares parabola through (thickness, mean dU/U0) curves upwards (the seed's Fig. 5),
+    // which is robust to the seed-to-seed noise of single second differences.
+    bool monotone = true;
     for (std::size_t k = 1; k < meanU.size(); ++k) monotone &= meanU[k] > meanU[k - 1];
-    for (std::size_t k = 2; k < meanU.size(); ++k)
-        convex &= meanU[k] - meanU[k - 1] >= meanU[k - 1] - meanU[k - 2] - 1e-3;
-    std::printf("dU/U0 monotone in thickness: %s; final velocity falling faster than linearly: %s\n",
-                monotone ? "yes" : "no", convex ? "yes" : "no");
+    double curvature = NAN;
+    if (meanU.size() >= 3) {
+        double s[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};
+        for (std::size_t k = 0; k < meanU.size(); ++k) {
+            const double x = mm[k] * 1e-3;
+            double p = 1.0;
+            for (int e = 0; e < 5; ++e, p *= x) s[e] += p;
+            r[0] += meanU[k];
+            r[1] += x * meanU[k];
+            r[2] += x * x * meanU[k];
+        }
+        // Normal equations for u = c0 + c1 x + c2 x^2; Cramer's rule for c2.
+        const double a[3][3] = {{s[0], s[1], s[2]}, {s[1], s[2], s[3]}, {s[2], s[3], s[4]}};
+        auto det3 = [](const double m[3][3]) {
+            return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                   m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                   m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        };
+        double c[3][3] = {{a[0][0], a[0][1], r[0]}, {a[1][0], a[1][1], r[1]}, {a[2][0], a[2][1], r[2]}};
+        curvature = 2.0 * det3(c) / det3(a); // d2(dU/U0)/dh2, 1/m^2
+    }
+    std::printf("dU/U0 monotone in thickness: %s; final velocity falling faster than linearly: %s "
+                "(curvature of the fitted parabola %.3g 1/m^2)\n",
+                monotone ? "yes" : "no", curvature > 0 ? "yes" : "no", curvature);
 
     // Fig. 5: mean rod velocity over the seeds, every 0.5 us, one column per thickness.
     std::ofstream fig(fs::path(o.outDir) / "fig5.csv");

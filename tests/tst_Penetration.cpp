@@ -125,6 +125,8 @@ void tst_Penetration::straightWithoutScatterBentWithIt() {
     qInfo("max lateral deflection: %.3g m without scatter, %.3g m with it", straight.m.maxLateralDeflection,
           bent.m.maxLateralDeflection);
     QVERIFY2(straight.m.maxLateralDeflection < 1e-5, qPrintable(QString::number(straight.m.maxLateralDeflection)));
+    QVERIFY(straight.m.maxLateralDeflectionInPlate <= straight.m.maxLateralDeflection);
+    QVERIFY(bent.m.maxLateralDeflectionInPlate > 1e-4);
     QVERIFY2(bent.m.maxLateralDeflection > 1e-4, qPrintable(QString::number(bent.m.maxLateralDeflection)));
 }
 

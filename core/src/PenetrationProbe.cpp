@@ -111,7 +111,9 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
 }
 
 void PenetrationProbe::record(const Simulation& sim) {
-    maxDeflection_ = std::max(maxDeflection_, rodState(sim).deflection);
+    const RodState r = rodState(sim);
+    maxDeflection_ = std::max(maxDeflection_, r.deflection);
+    if (r.depth <= top_ - bottom_) maxDeflectionInPlate_ = std::max(maxDeflectionInPlate_, r.deflection);
 }
 
 PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
@@ -121,6 +123,7 @@ PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
     m.final = rodState(sim);
     maxDeflection_ = std::max(maxDeflection_, m.final.deflection);
     m.maxLateralDeflection = maxDeflection_;
+    m.maxLateralDeflectionInPlate = maxDeflectionInPlate_;
     m.velocityDropRatio = (u0_ - m.final.velocity) / u0_;
     m.lengthLossRatio = (l0_ - m.final.length) / l0_;
     // Perforation: rearmost disc edge of the fragment below the last plate's bottom face, or the

@@ -252,6 +252,7 @@ public:
         s["initial_length"] = m.initialLength;
         s["penetration_depth"] = m.final.depth;
         s["max_lateral_deflection"] = m.maxLateralDeflection;
+        s["max_lateral_deflection_in_plate"] = m.maxLateralDeflectionInPlate;
         s["entry_lip_height"] = m.entryLipHeight;
         s["exit_lip_height"] = m.exitLipHeight;
         s["broken_pairs"] = sim.brokenPairs();

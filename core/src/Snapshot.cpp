@@ -13,6 +13,7 @@
 #include "mca/Snapshot.hpp"
 
 #include "mca/ChainProbe.hpp"
+#include "mca/PenetrationProbe.hpp"
 #include "mca/SceneDesc.hpp"
 #include "mca/Simulation.hpp"
 
@@ -182,36 +183,131 @@ void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask) {
 
 // ---------------------------------------------------------------------------------------------
 
-SeriesSampler::SeriesSampler(const SceneDesc& scene) {
-    columns_ = {"time_s", "step", "dt_s"};
-    chain_ = scene.type == SceneType::Chain;
-    if (chain_) {
-        chainLength0_ = static_cast<double>(scene.chain.automata - 1) * scene.solver.automatonSize;
-        columns_.insert(columns_.end(),
-                        {"driven_end_compressive_stress_Pa", "deformation", "chain_length_m"});
+// The scene type's own columns, as the batch run's scenarios define them (Run.cpp).
+struct SeriesSampler::Scene {
+    virtual ~Scene() = default;
+    virtual std::vector<std::string> columns() const = 0;
+    virtual void sample(const Simulation& sim, std::vector<double>& v) = 0;
+};
+
+namespace {
+
+class ChainSeries : public SeriesSampler::Scene {
+public:
+    explicit ChainSeries(const SceneDesc& scene)
+        : length0_(static_cast<double>(scene.chain.automata - 1) * scene.solver.automatonSize) {}
+    std::vector<std::string> columns() const override {
+        return {"driven_end_compressive_stress_Pa", "deformation", "chain_length_m"};
     }
-    columns_.insert(columns_.end(),
-                    {"kinetic_energy_J", "elastic_energy_J", "viscous_dissipation_J",
-                     "boundary_work_J", "energy_balance_error", "capped_automata"});
+    void sample(const Simulation& sim, std::vector<double>& v) override {
+        const double length = sim.automata.x.back() - sim.automata.x.front();
+        v.push_back(ChainProbe::drivenEndStress(sim));
+        v.push_back((length0_ - length) / length0_);
+        v.push_back(length);
+    }
+
+private:
+    double length0_;
+};
+
+// The driven layer's stress (force per unit width; positive in compression, or the shear stress)
+// and the deformation (its displacement over the specimen's height).
+class CompressionSeries : public SeriesSampler::Scene {
+public:
+    CompressionSeries(const SceneDesc& scene, const Simulation& sim)
+        : shear_(scene.compression.loading == CompressionDesc::Loading::Shear) {
+        const Automata& a = sim.automata;
+        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            xmin = std::min(xmin, a.x[k]);
+            xmax = std::max(xmax, a.x[k]);
+            ymin = std::min(ymin, a.y[k]);
+            ymax = std::max(ymax, a.y[k]);
+            if (a.boundary[k] == Boundary::Driven) driven_.push_back(k);
+        }
+        width_ = sim.config.periodicWidth > 0 ? sim.config.periodicWidth
+                                              : xmax - xmin + scene.solver.automatonSize;
+        height_ = ymax - ymin;
+        if (!driven_.empty()) {
+            x0_ = a.x[driven_.front()];
+            y0_ = a.y[driven_.front()];
+        }
+    }
+    std::vector<std::string> columns() const override {
+        return {shear_ ? "driven_end_shear_stress_Pa" : "driven_end_compressive_stress_Pa",
+                "deformation"};
+    }
+    void sample(const Simulation& sim, std::vector<double>& v) override {
+        double f = 0.0;
+        for (std::size_t k : driven_) f += shear_ ? -sim.automata.fx[k] : sim.automata.fy[k];
+        v.push_back(f / width_);
+        const std::size_t k = driven_.empty() ? 0 : driven_.front();
+        const double disp = shear_ ? sim.automata.x[k] - x0_ : y0_ - sim.automata.y[k];
+        v.push_back(disp / height_);
+    }
+
+private:
+    bool shear_;
+    std::vector<std::size_t> driven_;
+    double width_ = 1.0, height_ = 1.0, x0_ = 0.0, y0_ = 0.0;
+};
+
+class PenetrationSeries : public SeriesSampler::Scene {
+public:
+    PenetrationSeries(const SceneDesc& scene, const Simulation& sim) : probe_(scene, sim) {}
+    std::vector<std::string> columns() const override {
+        return {"rod_velocity_m_s",     "rod_length_m",           "penetration_depth_m",
+                "rod_lateral_deflection_m", "broken_pairs",       "contact_pairs",
+                "rod_kinetic_energy_J", "rod_elastic_energy_J",   "plate_kinetic_energy_J",
+                "plate_elastic_energy_J"};
+    }
+    void sample(const Simulation& sim, std::vector<double>& v) override {
+        const RodState r = probe_.rodState(sim);
+        probe_.record(sim);
+        sim.energyByBody(ke_, el_);
+        double plateKe = 0.0, plateEl = 0.0;
+        for (std::size_t b = 0; b < probe_.rodBody(); ++b) {
+            plateKe += ke_[b];
+            plateEl += el_[b];
+        }
+        v.insert(v.end(), {r.velocity, r.length, r.depth, r.deflection,
+                           static_cast<double>(sim.brokenPairs()),
+                           static_cast<double>(sim.contactPairs()), ke_[probe_.rodBody()],
+                           el_[probe_.rodBody()], plateKe, plateEl});
+    }
+
+private:
+    PenetrationProbe probe_;
+    std::vector<double> ke_, el_;
+};
+
+} // namespace
+
+SeriesSampler::SeriesSampler(const SceneDesc& scene, const Simulation& sim) {
+    switch (scene.type) {
+    case SceneType::Chain: scene_ = std::make_unique<ChainSeries>(scene); break;
+    case SceneType::Compression: scene_ = std::make_unique<CompressionSeries>(scene, sim); break;
+    case SceneType::Penetration: scene_ = std::make_unique<PenetrationSeries>(scene, sim); break;
+    }
+    columns_ = {"time_s", "step", "dt_s"};
+    if (scene_) {
+        const auto own = scene_->columns();
+        columns_.insert(columns_.end(), own.begin(), own.end());
+    }
+    columns_.insert(columns_.end(), {"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
+                                     "boundary_work_J", "energy_balance_error", "capped_automata"});
 }
 
-void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) const {
+SeriesSampler::~SeriesSampler() = default;
+
+void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) {
     values.push_back(sim.time());
     values.push_back(static_cast<double>(sim.steps()));
     values.push_back(sim.dt());
-    if (chain_) {
-        const double length = sim.automata.x.back() - sim.automata.x.front();
-        values.push_back(ChainProbe::drivenEndStress(sim));
-        values.push_back((chainLength0_ - length) / chainLength0_);
-        values.push_back(length);
-    }
+    if (scene_) scene_->sample(sim, values);
     const EnergyBalance e = sim.energy();
-    values.push_back(e.kinetic);
-    values.push_back(e.elastic);
-    values.push_back(e.viscous);
-    values.push_back(e.boundaryWork);
-    values.push_back(e.relativeError());
-    values.push_back(static_cast<double>(sim.cappedAutomata()));
+    values.insert(values.end(), {e.kinetic, e.elastic, e.dissipated(), e.boundaryWork,
+                                 e.relativeError(), static_cast<double>(sim.cappedAutomata())});
 }
 
 // ---------------------------------------------------------------------------------------------

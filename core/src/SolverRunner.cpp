@@ -182,7 +182,7 @@ void SolverRunner::threadMain(std::stop_token stop) {
     };
     try {
         sim = buildSimulation(scene_);
-        sampler_ = std::make_unique<SeriesSampler>(scene_);
+        sampler_ = std::make_unique<SeriesSampler>(scene_, *sim);
     } catch (const std::exception& e) {
         sim.reset();
         finish(RunState::Failed, std::string("cannot build the scene: ") + e.what());

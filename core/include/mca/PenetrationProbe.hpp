@@ -11,7 +11,9 @@
 //   plate's top face, measured along the axis; 0 before contact.
 // - Lateral deflection of the axis: the fragment's automata are binned along the axis (bins of 2 d);
 //   the deflection is the spread (max - min) of the bins' mass-weighted lateral centroids, bins of
-//   fewer than 4 automata ignored; the summary keeps its maximum over the run.
+//   fewer than 4 automata ignored; the summary keeps its maximum over the run, and over the time the
+//   nose is still within the plates (depth <= top - bottom face), when the bending is the plate's
+//   doing rather than the exit's.
 // - Lips: the plate material still connected to a plate's largest linked fragment that rose above
 //   the first plate's top face (entry lip) or sank below the last plate's bottom face (exit lip),
 //   measured at the disc's edge: the greatest such height at the end of the run.
@@ -42,6 +44,7 @@ struct PenetrationMeasures {
     double lengthLossRatio = 0.0;   // (l0 - l)/l0
     bool perforated = false;
     double maxLateralDeflection = 0.0;
+    double maxLateralDeflectionInPlate = 0.0;
     double entryLipHeight = 0.0, exitLipHeight = 0.0;
 };
 
@@ -67,7 +70,7 @@ private:
     double top_ = 0.0, bottom_ = 0.0;
     std::uint16_t rodBody_ = 0;
     std::size_t plates_ = 0;
-    double maxDeflection_ = 0.0;
+    double maxDeflection_ = 0.0, maxDeflectionInPlate_ = 0.0;
     std::vector<std::int32_t> parent_;
     std::vector<std::uint8_t> member_;
     std::vector<double> binMass_, binLat_;

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -139,19 +140,29 @@ struct Snapshot {
 void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask);
 
 // The time series of a run: which columns a scene has, and one row of them from the state now.
-// The chain's columns are exactly those of the CLI's history.csv, so an exported series and a
-// batch run's history read the same. Scenes without a chain get the columns every run has.
+// The columns are those of the batch run's history.csv (Run.cpp) for every scene type (tst_
+// SolverRunner compares the two headers), so an exported series and a batch history read the same:
+// time_s, step, dt_s; then the scene's own (the chain's and the specimen's driven-end stress and
+// deformation; the rod's velocity, length, penetration depth and deflection from PenetrationProbe,
+// broken and contact pairs, the rod's and the plates' energies); then the energy balance and the
+// capped-branch count.
 class SeriesSampler {
 public:
-    explicit SeriesSampler(const SceneDesc& scene);
+    SeriesSampler(const SceneDesc& scene, const Simulation& sim);
+    ~SeriesSampler();
+    SeriesSampler(const SeriesSampler&) = delete;
+    SeriesSampler& operator=(const SeriesSampler&) = delete;
+
     const std::vector<std::string>& columns() const { return columns_; }
-    // Appends one row (columns().size() values) to `values`.
-    void sample(const Simulation& sim, std::vector<double>& values) const;
+    // Appends one row (columns().size() values) to `values`. Not const: the rod's measures keep a
+    // running maximum and scratch space.
+    void sample(const Simulation& sim, std::vector<double>& values);
+
+    struct Scene; // the scene type's own columns (defined in Snapshot.cpp)
 
 private:
+    std::unique_ptr<Scene> scene_;
     std::vector<std::string> columns_;
-    bool chain_ = false;
-    double chainLength0_ = 0.0; // m, (N - 1) d
 };
 
 // Every row of a run's series, built by appending the blocks of the snapshots as they are taken.

@@ -12,6 +12,7 @@
 #include "mca/Simulation.hpp"
 #include "mca/SolverRunner.hpp"
 
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include <chrono>
@@ -55,6 +56,8 @@ private slots:
     void pauseAtTime();
     void instabilityReportedNotCrashed();
     void tooLongSceneFails();
+    void seriesColumnsMatchTheBatchHistory_data();
+    void seriesColumnsMatchTheBatchHistory();
 };
 
 void tst_SolverRunner::fieldMetadata() {
@@ -334,6 +337,42 @@ void tst_SolverRunner::tooLongSceneFails() {
     QVERIFY(runner.waitFor([](const Snapshot& s) { return isFinal(s.state); }, kTimeout));
     QCOMPARE(runner.snapshot().state, RunState::Failed);
     QVERIFY(QString::fromStdString(runner.snapshot().message).contains("solver.max_steps"));
+}
+
+void tst_SolverRunner::seriesColumnsMatchTheBatchHistory_data() {
+    QTest::addColumn<QString>("scene");
+    for (const char* name : {"chain-linear", "chain-hugoniot", "compression", "penetration"})
+        QTest::newRow(name) << QString(name);
+}
+
+// The GUI's series and the batch run's history.csv have the same columns, and the same first row.
+void tst_SolverRunner::seriesColumnsMatchTheBatchHistory() {
+    QFETCH(QString, scene);
+    const SceneDesc desc = loadScene(
+        (MCA_SOURCE_DIR "/resources/scenes/" + scene + ".json").toStdString(), {"solver.end_time=2e-7"});
+    QTemporaryDir dir;
+    RunOptions o;
+    o.outDir = dir.path().toStdString();
+    runScene(desc, o);
+    QFile f(dir.filePath("history.csv"));
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QString header = QString::fromUtf8(f.readLine()).trimmed();
+    const QStringList first = QString::fromUtf8(f.readLine()).trimmed().split(',');
+
+    auto sim = buildSimulation(desc);
+    SeriesSampler sampler(desc, *sim);
+    QStringList columns;
+    for (const std::string& c : sampler.columns()) columns << QString::fromStdString(c);
+    QCOMPARE(columns.join(','), header);
+    std::vector<double> row;
+    sampler.sample(*sim, row);
+    QCOMPARE(static_cast<qsizetype>(row.size()), first.size());
+    for (std::size_t c = 0; c < row.size(); ++c) {
+        const double batch = first[static_cast<qsizetype>(c)].toDouble();
+        QVERIFY2(std::abs(batch - row[c]) <= 1e-6 * std::abs(row[c]) + 1e-30,
+                 qPrintable(columns[static_cast<qsizetype>(c)] + ": " + QString::number(row[c]) +
+                            " vs " + first[static_cast<qsizetype>(c)]));
+    }
 }
 
 QTEST_APPLESS_MAIN(tst_SolverRunner)

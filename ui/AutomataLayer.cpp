@@ -26,6 +26,7 @@
 #include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkVariant.h>
 
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,20 @@ double niceBelow(double x) {
     for (double m : {5.0, 2.0, 1.0})
         if (m * p <= x) return m * p;
     return p;
+}
+
+// The bar's title in short lines (words joined up to 10 characters, the unit on its own line):
+// VTK centres the title over the bar, and one long line runs off a narrow picture.
+QString wrappedTitle(const QString& title) {
+    const auto open = title.lastIndexOf(" (");
+    const QString words = open < 0 ? title : title.left(open);
+    QStringList lines;
+    for (const QString& w : words.split(' ', Qt::SkipEmptyParts)) {
+        if (!lines.isEmpty() && lines.back().size() + 1 + w.size() <= 10) lines.back() += " " + w;
+        else lines << w;
+    }
+    if (open >= 0) lines << title.mid(open + 1);
+    return lines.join('\n');
 }
 
 } // namespace
@@ -115,6 +130,7 @@ struct AutomataLayer::Impl {
     bool isCategorical = false;
     double bounds[4] = {0, 0, 0, 0}; // xmin, xmax, ymin, ymax of the discs, m
     std::size_t count = 0;
+    double minRadius = 0.0; // m, smallest disc of the snapshot
     QColor backgroundColour{26, 28, 34};
     QString timeText;
 
@@ -163,11 +179,11 @@ AutomataLayer::AutomataLayer(vtkRenderer* renderer) : d_(std::make_unique<Impl>(
 
     d.bar->SetLookupTable(d.continuous);
     d.bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    d.bar->GetPositionCoordinate()->SetValue(0.87, 0.12);
-    d.bar->SetWidth(0.11);
+    d.bar->GetPositionCoordinate()->SetValue(0.85, 0.10);
+    d.bar->SetWidth(0.12);
     d.bar->SetHeight(0.76);
     d.bar->SetNumberOfLabels(5);
-    d.bar->SetLabelFormat("%-#6.3g");
+    d.bar->SetLabelFormat("%.3g");
     d.bar->UnconstrainedFontSizeOn();
     renderer->AddActor2D(d.bar);
 
@@ -232,25 +248,39 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
         vmax = std::max(vmax, v);
     }
     if (n) std::copy(b, b + 4, d.bounds);
+    d.minRadius = n ? static_cast<double>(*std::min_element(s.radius.begin(), s.radius.end())) : 0.0;
 
     // The colour scale.
     const FieldInfo& info = fieldInfo(f);
     d.isCategorical = info.categorical;
     if (!n) vmin = vmax = 0.0;
     if (d.isCategorical) {
-        const int classes = std::max(1, static_cast<int>(std::lround(vmax)) + 1);
+        // One colour per index, annotated with the body's or material's name on the bar.
+        const std::vector<std::string>& names = f == Field::Body ? s.bodyNames : s.materialNames;
+        const int classes = std::max({1, static_cast<int>(std::lround(vmax)) + 1,
+                                      static_cast<int>(names.size())});
         d.categorical->SetNumberOfTableValues(classes);
+        d.categorical->ResetAnnotations();
         for (int k = 0; k < classes; ++k) {
             const double* c = kPalette[k % kPaletteSize];
             d.categorical->SetTableValue(k, c[0], c[1], c[2], 1.0);
+            const std::string name = static_cast<std::size_t>(k) < names.size()
+                                         ? names[static_cast<std::size_t>(k)]
+                                         : std::to_string(k);
+            d.categorical->SetAnnotation(vtkVariant(static_cast<double>(k)), name);
         }
-        d.lo = -0.5;
-        d.hi = classes - 0.5;
+        d.categorical->IndexedLookupOn();
+        d.lo = 0.0;
+        d.hi = classes - 1.0;
         d.unit = {1.0, ""};
     } else {
         if (range.automatic) {
             d.lo = vmin;
             d.hi = vmax;
+            // Round-off around zero (a "-4.7e-12 Pa" end of the bar) reads as zero.
+            const double span = std::max(std::abs(d.lo), std::abs(d.hi));
+            if (std::abs(d.lo) < 1e-6 * span) d.lo = 0.0;
+            if (std::abs(d.hi) < 1e-6 * span) d.hi = 0.0;
         } else {
             d.lo = range.min;
             d.hi = range.max;
@@ -267,9 +297,10 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
     lut->Build();
     d.mapper->SetLookupTable(lut);
     d.bar->SetLookupTable(lut);
-    d.bar->SetNumberOfLabels(d.isCategorical ? std::min(lut->GetNumberOfTableValues(), vtkIdType(10)) + 1 : 5);
-    d.bar->SetLabelFormat(d.isCategorical ? "%-#4.0f" : "%-#6.3g");
-    d.bar->SetTitle(barTitle().toUtf8().constData());
+    d.bar->SetNumberOfLabels(d.isCategorical ? 0 : 5); // categories are named by annotations
+    d.bar->SetDrawAnnotations(d.isCategorical);
+    d.bar->SetLabelFormat("%.3g");
+    d.bar->SetTitle(wrappedTitle(barTitle()).toUtf8().constData());
 
     d.scalars->SetNumberOfTuples(static_cast<vtkIdType>(n));
     float* out = d.scalars->GetPointer(0);
@@ -316,16 +347,23 @@ void AutomataLayer::fitCamera(int w, int h) {
 void AutomataLayer::updateAnnotations(int w, int h) {
     Impl& d = *d_;
     if (w <= 0 || h <= 0) return;
-    const int font = std::max(12, h / 32);
+    // Text scales with the picture's smaller side, so that a narrow picture keeps it inside.
+    const int font = std::max(12, std::min(w, h) / 30);
     d.timeLabel->GetTextProperty()->SetFontSize(font);
     d.scaleLabel->GetTextProperty()->SetFontSize(std::max(11, font - 2));
-    d.bar->GetTitleTextProperty()->SetFontSize(std::max(11, font - 2));
+    d.bar->GetTitleTextProperty()->SetFontSize(std::max(11, font - 3));
     d.bar->GetLabelTextProperty()->SetFontSize(std::max(10, font - 4));
     d.bar->GetTitleTextProperty()->SetColor(0.95, 0.95, 0.95);
     d.bar->GetLabelTextProperty()->SetColor(0.95, 0.95, 0.95);
 
-    // Scale bar: a nice length close to a fifth of the view, lower left.
+    // Discs are drawn at least kMinDiscPx in radius: a splat smaller than a pixel may cover no
+    // pixel centre and vanish (a 2000-automaton chain fitted to the window is such a case).
     const double perPx = 2.0 * d.renderer->GetActiveCamera()->GetParallelScale() / h;
+    constexpr double kMinDiscPx = 1.5;
+    d.mapper->SetScaleFactor(d.minRadius > 0.0 ? std::max(1.0, kMinDiscPx * perPx / d.minRadius)
+                                               : 1.0);
+
+    // Scale bar: a nice length close to a fifth of the view, lower left.
     const double length = niceBelow(0.2 * w * perPx);
     const bool show = d.count > 0 && length > 0.0;
     d.scaleActor->SetVisibility(show);

@@ -3,14 +3,15 @@
 # Debian 12's VTK 9.1 (DESIGN.md "CMake facts"): its VTK::mpi target names MPI::MPI_C, so MPI's C
 # component is found first; CommonSystem must be among the components or linking fails; its Qt
 # modules (GUISupportQt, RenderingQt) are built for Qt5 and are never linked: the Qt6 bridge is
-# VtkView.cpp. GLOBAL (CMake >= 3.24) makes the imported targets visible in app/ and tests/ too.
+# VtkView.cpp. InteractionStyle gives vtkGenericRenderWindowInteractor its default style (without it
+# VTK warns at start-up; the view moves its camera itself). GLOBAL (CMake >= 3.24) makes the imported targets visible in app/ and tests/ too.
 # VTK is linked privately and no header of this library includes a VTK header, so the
 # executables and tests that use mca_ui see Qt only.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts)
 find_package(MPI REQUIRED COMPONENTS C GLOBAL)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonSystem CommonColor
-  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle
   GLOBAL)
 
 add_library(mca_ui STATIC
@@ -32,6 +33,18 @@ add_library(mca_ui STATIC
   LiveBench.cpp
 )
 set_target_properties(mca_ui PROPERTIES AUTOMOC ON)
+# The example scenes are embedded (as core embeds the materials): each scene type's default
+# document is one of them, so the program needs no resource path at run time.
+file(GLOB MCA_SCENE_FILES ${MCA_RESOURCE_DIR}/scenes/*.json)
+set(MCA_SCENES_CPP "")
+foreach(scene ${MCA_SCENE_FILES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scene})
+  get_filename_component(name ${scene} NAME)
+  file(READ ${scene} text)
+  string(APPEND MCA_SCENES_CPP "    {\"${name}\", R\"mca_scene(${text})mca_scene\"},\n")
+endforeach()
+configure_file(EmbeddedScenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp @ONLY)
+target_sources(mca_ui PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp)
 target_include_directories(mca_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mca_ui
   PUBLIC mca_core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts

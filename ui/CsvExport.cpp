@@ -37,7 +37,10 @@ QString fieldColumnName(Field f) {
 
 bool writeSeriesCsv(const SeriesHistory& h, const QString& path, QString* error) {
     std::string out;
-    for (std::size_t c = 0; c < h.columns.size(); ++c) out += (c ? "," : "") + h.columns[c];
+    for (std::size_t c = 0; c < h.columns.size(); ++c) {
+        if (c) out += ',';
+        out += h.columns[c];
+    }
     out += '\n';
     const std::size_t width = h.columns.size();
     out.reserve(out.size() + h.values.size() * 16);
@@ -61,7 +64,8 @@ bool writeFieldCsv(const Snapshot& s, const QString& path, QString* error) {
         const auto f = static_cast<Field>(k);
         if (!s.hasField(f)) continue;
         fields.push_back(f);
-        out += "," + fieldColumnName(f).toStdString();
+        out += ',';
+        out += fieldColumnName(f).toStdString();
     }
     out += '\n';
     for (std::size_t k = 0; k < s.automata(); ++k) {

@@ -9,7 +9,12 @@
 namespace mca::ui {
 
 void prepareGraphics() {
+    // Setting M_TOP_PAD switches off glibc's dynamic mmap threshold (mallopt(3)), which would leave
+    // every allocation over 128 KiB to a fresh mmap: llvmpipe's per-frame buffers would then be
+    // page-faulted in on every frame (measured: a quarter of the GUI thread's time). So the
+    // threshold is raised with it, and those buffers are reused from the heap.
     mallopt(M_TOP_PAD, 64 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
     // Respect an explicit choice (a developer may want to try EGL); overwrite = 0.
     setenv("QT_XCB_GL_INTEGRATION", "xcb_glx", 0);
 

@@ -4,8 +4,9 @@
 // - the default QSurfaceFormat: OpenGL 3.2 core, depth 24, stencil 8, no multisampling;
 // - Qt's xcb platform uses GLX (QT_XCB_GL_INTEGRATION=xcb_glx) unless the user chose otherwise:
 //   Debian's GLEW is GLX-only and VTK's glewInit fails under EGL;
-// - glibc keeps 64 MiB at the top of the heap (M_TOP_PAD): llvmpipe allocates and frees megabytes
-//   every frame, and trimming them back to the system otherwise doubles the frame time.
+// - glibc keeps 64 MiB at the top of the heap (M_TOP_PAD) and serves blocks up to 64 MiB from the
+//   heap rather than from mmap (M_MMAP_THRESHOLD): llvmpipe allocates and frees megabytes every
+//   frame, and returning them to the system each time otherwise doubles the frame time.
 #pragma once
 
 #include <QString>

@@ -36,8 +36,10 @@ void LivePlot::clear() {
         p.chart->setMargins(QMargins(2, 2, 2, 2));
         p.x = new QValueAxis;
         p.x->setTitleText(spec.xLabel);
+        p.x->setLabelFormat("%.4g");
         p.y = new QValueAxis;
         p.y->setTitleText(spec.yLabel);
+        p.y->setLabelFormat("%.4g");
         p.chart->addAxis(p.x, Qt::AlignBottom);
         p.chart->addAxis(p.y, Qt::AlignLeft);
         auto* view = new QChartView(p.chart);
@@ -100,6 +102,8 @@ void LivePlot::update(const SeriesHistory& h) {
         const double dy = std::max((p.yMax - p.yMin) * 0.05, 1e-12);
         p.x->setRange(p.xMin - dx, p.xMax + dx);
         p.y->setRange(p.yMin - dy, p.yMax + dy);
+        p.x->applyNiceNumbers(); // ticks at round values
+        p.y->applyNiceNumbers();
     }
     rowsShown_ = rows;
 }

@@ -57,7 +57,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
     connect(doc_, &SceneDocument::filePathChanged, this, &MainWindow::updateTitle);
     connect(run_, &RunController::snapshotTaken, this, &MainWindow::onSnapshot);
-    connect(run_, &RunController::stateChanged, this, &MainWindow::updateActions);
+    connect(run_, &RunController::stateChanged, this, [this](RunState st) {
+        updateActions();
+        if (st == RunState::Running) statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
+        if (st == RunState::Paused) statusBar()->showMessage(tr("Paused"));
+    });
     connect(run_, &RunController::runEnded, this, &MainWindow::onRunEnded);
     connect(view_, &ViewPanel::fieldChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
 
@@ -184,6 +188,7 @@ bool MainWindow::startRun() {
     runPanel_->clearProgress();
     RunnerOptions options;
     options.fields = view_->fieldMask();
+    options.niceness = solverNiceness_;
     run_->start(*doc_->scene(), options);
     resultsSaved_ = false;
     view_->fitToAutomata();

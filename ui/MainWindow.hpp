@@ -62,6 +62,11 @@ public:
 
     bool hasUnsavedResults() const;
 
+    // The solver thread's nice value for the runs this window starts (SolverRunner's
+    // RunnerOptions::niceness): by default it yields the CPU to the GUI on few cores.
+    static constexpr int kSolverNiceness = 5;
+    void setSolverNiceness(int nice) { solverNiceness_ = nice; }
+
     SceneDocument* document() const { return doc_; }
     RunController* runController() const { return run_; }
     ViewPanel* viewPanel() const { return view_; }
@@ -69,6 +74,8 @@ public:
     MaterialEditor* materialEditor() const { return materialEditor_; }
     RunPanel* runPanel() const { return runPanel_; }
     LivePlot* livePlot() const { return plot_; }
+    // The renderer of the last image export (null before the first), to locate what it drew.
+    const OffscreenRenderer* imageExporter() const { return exporter_.get(); }
     // The window's actions by object name: "run", "pause", "resume", "step", "stop", "reset",
     // "new", "open", "save", "saveAs", "exportImage", "exportSeries", "exportField", "undo", "redo".
     QAction* action(const QString& name) const;
@@ -116,6 +123,7 @@ private:
     QMenu* recentMenu_ = nullptr;
     std::unique_ptr<OffscreenRenderer> exporter_;
     Asker asker_;
+    int solverNiceness_ = kSolverNiceness;
     bool resultsSaved_ = true; // the current run's series has been exported after it ended
     QString exportSize_ = "1920x1080";
 };

@@ -15,9 +15,23 @@ namespace {
 
 QStringList segments(const QString& path) { return path.split('.', Qt::SkipEmptyParts); }
 
+// A segment of digits indexes an array ("penetration.plates.0.thickness"), as in SceneIO's paths.
+bool isIndex(const QString& seg, std::size_t* index) {
+    bool ok = false;
+    const qulonglong v = seg.toULongLong(&ok);
+    if (ok) *index = static_cast<std::size_t>(v);
+    return ok;
+}
+
 const Json* find(const Json& doc, const QString& path) {
     const Json* node = &doc;
     for (const QString& seg : segments(path)) {
+        std::size_t index = 0;
+        if (node->is_array() && isIndex(seg, &index)) {
+            if (index >= node->size()) return nullptr;
+            node = &(*node)[index];
+            continue;
+        }
         if (!node->is_object()) return nullptr;
         const auto it = node->find(seg.toStdString());
         if (it == node->end()) return nullptr;
@@ -26,19 +40,28 @@ const Json* find(const Json& doc, const QString& path) {
     return node;
 }
 
-// Sets (or, for null, removes) a field, creating the objects on the way.
+// Sets (or, for null, removes) a field, creating the objects on the way. An array element is set
+// only if the array has it (arrays are not grown here; null there removes nothing).
 void assign(Json& doc, const QString& path, const Json& value) {
     const QStringList segs = segments(path);
     if (segs.isEmpty()) return;
     Json* node = &doc;
     for (qsizetype k = 0; k + 1 < segs.size(); ++k) {
-        if (!node->is_object()) *node = Json::object();
-        Json& next = (*node)[segs[k].toStdString()];
-        if (value.is_null() && next.is_null()) { // nothing to remove; do not create empty objects
-            node->erase(segs[k].toStdString());
-            return;
+        std::size_t index = 0;
+        if (node->is_array() && isIndex(segs[k], &index)) {
+            if (index >= node->size()) return;
+            node = &(*node)[index];
+            continue;
         }
-        node = &next;
+        if (!node->is_object()) *node = Json::object();
+        const std::string key = segs[k].toStdString();
+        if (value.is_null() && !node->contains(key)) return; // nothing to remove
+        node = &(*node)[key];
+    }
+    std::size_t index = 0;
+    if (node->is_array() && isIndex(segs.back(), &index)) {
+        if (index < node->size() && !value.is_null()) (*node)[index] = value;
+        return;
     }
     if (!node->is_object()) *node = Json::object();
     if (value.is_null()) node->erase(segs.back().toStdString());

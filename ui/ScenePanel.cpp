@@ -63,9 +63,11 @@ void ScenePanel::rebuild() {
     for (const FieldSpec& spec : doc_->typeUi().fields) {
         Row row;
         row.spec = spec;
-        if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material) {
+        if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material ||
+            spec.kind == FieldSpec::Kind::Boolean) {
             auto* box = new QComboBox(this);
             if (spec.kind == FieldSpec::Kind::Choice) box->addItems(spec.choices);
+            if (spec.kind == FieldSpec::Kind::Boolean) box->addItems({"true", "false"});
             connect(box, &QComboBox::activated, this, [this, path = spec.path] {
                 for (const Row& r : rows_)
                     if (r.spec.path == path) commit(r);

@@ -1,4 +1,5 @@
-// SceneTypes: the chain's table today; the 2D scene family adds its rows here.
+// SceneTypes: the chain's rows and the 2D scene family's (compression specimen, rod and plates).
+// The penetration form edits the first plate; more plates are edited in the file.
 #include "SceneTypes.hpp"
 
 #include <cmath>
@@ -7,34 +8,25 @@ namespace mca::ui {
 
 namespace {
 
-// The chain of resources/scenes/chain-linear.json: 100 steel automata driven at 100 m/s, the
-// linear response, 120 us (a few reflections of the elastic wave).
-constexpr const char* kDefaultChain = R"({
-  "schema_version": 1,
-  "type": "chain",
-  "name": "chain",
-  "description": "A steel chain driven against a fixed end (PHYSICS.md 6.1).",
-  "chain": {
-    "automata": 100,
-    "material": "steel",
-    "driven_velocity": 100.0,
-    "cross_section": 1.0,
-    "right_end": "fixed"
-  },
-  "solver": {
-    "automaton_size": 0.0005,
-    "time_step_factor": 0.3,
-    "end_time": 0.00012,
-    "response": "linear"
-  }
-})";
-
 QList<SceneTypeUi> makeTypes() {
     using K = FieldSpec::Kind;
+    const PlotSpec energies{"Energies", "time_s",
+                            {"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
+                             "boundary_work_J"},
+                            "Time (\u00b5s)", "Energy (J)", 1e6, 1.0};
+    const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {},
+                         "Automaton size d: the chain's spacing, the 2D lattice's disc diameter."};
+    const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {},
+                            "Simulated time at which the run stops."};
+    const FieldSpec response{"solver.response", "Response law", K::Choice, "", 1.0,
+                             {"linear", "shock_adiabat"},
+                             "Pair response: linear (K eps) or the shock adiabat "
+                             "(K eps / (1 + b eps)^2)."};
+
     SceneTypeUi chain;
     chain.type = "chain";
     chain.title = "1D chain";
-    chain.defaultDocumentText = kDefaultChain;
+    chain.defaultScene = "chain-linear.json";
     chain.fields = {
         {"chain.automata", "Automata", K::Integer, "", 1.0, {},
          "Number of automata N, the driven and the end one included; the chain is (N - 1) d long."},
@@ -44,21 +36,65 @@ QList<SceneTypeUi> makeTypes() {
          "Velocity imposed on automaton 0; positive compresses the chain."},
         {"chain.right_end", "Right end", K::Choice, "", 1.0, {"fixed", "free"},
          "The last automaton is held (the wave reflects as compression) or free (as tension)."},
-        {"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {},
-         "Automaton size d, the initial spacing of the chain."},
-        {"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {},
-         "Simulated time at which the run stops."},
-        {"solver.response", "Response law", K::Choice, "", 1.0, {"linear", "shock_adiabat"},
-         "Pair response: linear (K eps) or the shock adiabat (K eps / (1 + b eps)^2)."},
+        size, endTime, response,
     };
     chain.plots = {
         {"Driven-end stress vs deformation", "deformation", {"driven_end_compressive_stress_Pa"},
-         "Deformation (%)", "Driven-end compressive stress (MPa)", 100.0, 1e-6},
-        {"Energies", "time_s",
-         {"kinetic_energy_J", "elastic_energy_J", "viscous_dissipation_J", "boundary_work_J"},
-         "Time (\u00b5s)", "Energy (J)", 1e6, 1.0},
+         "Deformation (%)", "Stress (MPa)", 100.0, 1e-6},
+        energies,
     };
-    return {chain};
+
+    SceneTypeUi compression;
+    compression.type = "compression";
+    compression.title = "2D compression specimen";
+    compression.defaultScene = "compression.json";
+    compression.fields = {
+        {"compression.width", "Width", K::Number, "mm", 1e3, {}, "Width of the specimen (x)."},
+        {"compression.height", "Height", K::Number, "mm", 1e3, {}, "Height of the specimen (y)."},
+        {"compression.material", "Material", K::Material, "", 1.0, {}, "Material of the specimen."},
+        {"compression.velocity", "Velocity", K::Number, "m/s", 1.0, {},
+         "Velocity imposed on the top layer."},
+        {"compression.loading", "Loading", K::Choice, "", 1.0, {"normal", "shear"},
+         "Direction of the driven top layer."},
+        {"compression.sides", "Sides", K::Choice, "", 1.0, {"periodic", "constrained"},
+         "Left and right sides: periodic, or constrained (V_x = 0)."},
+        size, endTime, response,
+        {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}, "Radial-return plasticity."},
+        {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}, "Pairs may become unlinked."},
+    };
+    compression.plots = {
+        {"Driven-end stress vs deformation", "deformation", {"driven_end_compressive_stress_Pa",
+         "driven_end_shear_stress_Pa"}, "Deformation (%)", "Stress (MPa)", 100.0, 1e-6},
+        energies,
+    };
+
+    SceneTypeUi penetration;
+    penetration.type = "penetration";
+    penetration.title = "2D rod penetrating plates";
+    penetration.defaultScene = "penetration.json";
+    penetration.fields = {
+        {"penetration.plates.0.thickness", "Plate thickness", K::Number, "mm", 1e3, {},
+         "Thickness of the first plate."},
+        {"penetration.plates.0.width", "Plate width", K::Number, "mm", 1e3, {},
+         "Width of the first plate."},
+        {"penetration.plates.0.material", "Plate material", K::Material, "", 1.0, {},
+         "Material of the first plate."},
+        {"penetration.rod.velocity", "Rod velocity", K::Number, "m/s", 1.0, {}, "Impact speed."},
+        {"penetration.rod.length", "Rod length", K::Number, "mm", 1e3, {}, "Length of the rod."},
+        {"penetration.rod.width", "Rod width", K::Number, "mm", 1e3, {}, "Width of the rod."},
+        {"penetration.rod.obliquity", "Obliquity", K::Number, "\u00b0", 1.0, {},
+         "Angle between the rod's axis and the plate normal."},
+        {"penetration.rod.material", "Rod material", K::Material, "", 1.0, {},
+         "Material of the rod."},
+        size, endTime, response,
+    };
+    penetration.plots = {
+        {"Rod velocity", "time_s", {"rod_velocity_m_s"}, "Time (\u00b5s)", "Velocity (m/s)", 1e6, 1.0},
+        {"Rod length and depth", "time_s", {"rod_length_m", "penetration_depth_m"},
+         "Time (\u00b5s)", "Length (mm)", 1e6, 1e3},
+        energies,
+    };
+    return {chain, compression, penetration};
 }
 
 QList<FieldSpec> makeMaterialFields() {
@@ -75,6 +111,13 @@ QList<FieldSpec> makeMaterialFields() {
 }
 
 } // namespace
+
+Json SceneTypeUi::defaultDocument() const {
+    const auto& scenes = embeddedScenes();
+    const auto it = scenes.find(defaultScene.toStdString());
+    // Every name in the table is a file of resources/scenes/ (tst_Gui opens each).
+    return it != scenes.end() ? Json::parse(it->second) : Json::object();
+}
 
 const QList<SceneTypeUi>& sceneTypes() {
     static const QList<SceneTypeUi> types = makeTypes();
@@ -95,7 +138,9 @@ const QList<FieldSpec>& materialFieldSpecs() {
 Json parseFieldText(const FieldSpec& spec, const QString& text) {
     const QString t = text.trimmed();
     if (t.isEmpty()) return nullptr;
-    if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material)
+    if (spec.kind == FieldSpec::Kind::Boolean && (t == "true" || t == "false")) return t == "true";
+    if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material ||
+        spec.kind == FieldSpec::Kind::Boolean)
         return t.toStdString();
     bool ok = false;
     const double shown = t.toDouble(&ok); // C locale: the scene format's decimal point
@@ -109,6 +154,7 @@ Json parseFieldText(const FieldSpec& spec, const QString& text) {
 QString fieldText(const FieldSpec& spec, const Json& value) {
     if (value.is_null()) return {};
     if (value.is_string()) return QString::fromStdString(value.get<std::string>());
+    if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
     if (value.is_number_integer() || value.is_number_unsigned()) {
         if (spec.perSi == 1.0) return QString::number(value.get<long long>());
         return QString::number(value.get<double>() * spec.perSi, 'g', 10);

@@ -1,7 +1,7 @@
 // SceneTypes: what the GUI knows about each scene type, in one table (the one place a new scene
 // type or a new editable field is added on the GUI side).
 //
-// For each type: a default document (a valid scene in the CLI's JSON format), the fields its scene
+// For each type: a default document (one of resources/scenes/, embedded), the fields its scene
 // panel edits (dotted JSON path, label, display unit, kind) and the live plots drawn from its time
 // series columns (SeriesSampler). The widgets are built from these tables, so a new scene family
 // (the 2D compression specimen, the plate and rod) plugs in as rows here, without new widgets.
@@ -14,6 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include <QList>
+
+#include <map>
+#include <string>
 #include <QString>
 #include <QStringList>
 
@@ -26,6 +29,7 @@ struct FieldSpec {
         Number,  // free text read as a number; anything else is kept as text (and reported)
         Integer, // the same, for an integer field
         Choice,  // one of `choices` (JSON strings)
+        Boolean, // true or false
         Material // a material name: a preset or a key of the scene's "materials"
     };
     QString path;    // "chain.driven_velocity"
@@ -46,15 +50,20 @@ struct PlotSpec {
 };
 
 struct SceneTypeUi {
-    QString type;   // the scene file's "type"
-    QString title;  // for menus
-    QString defaultDocumentText;
+    QString type;         // the scene file's "type"
+    QString title;        // for menus
+    QString defaultScene; // file name of its default document in resources/scenes/ (embedded)
     QList<FieldSpec> fields;
     QList<PlotSpec> plots;
 
-    Json defaultDocument() const { return Json::parse(defaultDocumentText.toStdString()); }
+    // The default document, read from the example scene embedded in the program.
+    Json defaultDocument() const;
 };
 
+// resources/scenes/*.json by file name, embedded at build time (EmbeddedScenes.cpp.in).
+const std::map<std::string, std::string>& embeddedScenes();
+
+// The first entry is the scene a new window starts with.
 const QList<SceneTypeUi>& sceneTypes();
 // The entry of a type; the first (default) entry when the type is unknown.
 const SceneTypeUi& sceneTypeUi(const QString& type);

@@ -83,6 +83,12 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
         layer_->updateAnnotations(w, h);
     });
     connect(view_, &VtkView::cameraMoved, this, [this] { follow_ = false; });
+    clock_.start();
+    paceTimer_.setSingleShot(true);
+    connect(&paceTimer_, &QTimer::timeout, this, &ViewPanel::renderNow);
+    connect(view_, &VtkView::framePainted, this, [this](double seconds) {
+        nextFrameAtMs_ = clock_.elapsed() + static_cast<qint64>(seconds * 1e3);
+    });
     connect(view_, &VtkView::pointerMoved, this, &ViewPanel::hover);
     connect(view_, &VtkView::pointerLeft, this, [this] {
         pointerInside_ = false;
@@ -125,7 +131,14 @@ FieldMask ViewPanel::fieldMask() const { return FieldMask::all(); }
 void ViewPanel::showSnapshot(const Snapshot* s) {
     snapshot_ = s;
     if (!s) return;
-    layer_->setSnapshot(*s, field_, range());
+    const qint64 wait = nextFrameAtMs_ - clock_.elapsed();
+    if (wait <= 0) renderNow();
+    else if (!paceTimer_.isActive()) paceTimer_.start(static_cast<int>(wait));
+}
+
+void ViewPanel::renderNow() {
+    if (!snapshot_) return;
+    layer_->setSnapshot(*snapshot_, field_, range());
     updateFieldList();
     if (pointerInside_) hover(pointerX_, pointerY_);
     view_->update(); // one paintGL, one Render, for this snapshot
@@ -135,10 +148,11 @@ void ViewPanel::rerender() {
     const bool bad = !autoRange_->isChecked() && range().automatic;
     for (QLineEdit* e : {min_, max_}) e->setStyleSheet(bad ? "border: 2px solid #d33;" : "");
     min_->setToolTip(bad ? tr("A fixed range needs two numbers, min < max (SI units)") : QString());
-    if (snapshot_) showSnapshot(snapshot_);
+    renderNow(); // the user's change is shown at once
 }
 
 void ViewPanel::clear() {
+    paceTimer_.stop();
     snapshot_ = nullptr;
     Snapshot empty;
     layer_->setSnapshot(empty, field_, range());

@@ -3,7 +3,10 @@
 // automaton under the pointer (its index, position and every field the snapshot carries).
 //
 // showSnapshot() copies the snapshot into the layer's arrays and schedules one repaint: one render
-// per new snapshot, on the GUI thread. The camera follows the automata (fitted before each frame)
+// per new snapshot, on the GUI thread. Rendering is paced so that the GUI thread is never busy
+// drawing more than about half the time: after a frame that took T, the next starts no sooner
+// than T later (a newer snapshot arriving meanwhile replaces the waiting one). On software OpenGL
+// with a large scene this keeps the window answering clicks and keys between frames. The camera follows the automata (fitted before each frame)
 // until the user pans or zooms; "Fit" goes back to following.
 //
 // The panel keeps a pointer to the snapshot last shown (RunController's, valid until its next
@@ -17,6 +20,8 @@
 
 #include "mca/Snapshot.hpp"
 
+#include <QElapsedTimer>
+#include <QTimer>
 #include <QWidget>
 
 #include <memory>
@@ -42,8 +47,8 @@ public:
     Field field() const { return field_; }
     void setField(Field f);
     ColourRange range() const;
-    // The fields the live view needs from the solver: the coloured one (the readout shows what
-    // the snapshot carries).
+    // The fields the live view asks the solver for: all of them, since the readout shows every
+    // field of the automaton under the pointer (copying them costs far less than a frame).
     FieldMask fieldMask() const;
 
     void showSnapshot(const Snapshot* s);
@@ -63,6 +68,7 @@ signals:
 private:
     void hover(double x, double y);
     void rerender();
+    void renderNow();
     void updateFieldList();
 
     VtkView* view_ = nullptr;
@@ -75,6 +81,9 @@ private:
     QLabel* readout_ = nullptr;
     const Snapshot* snapshot_ = nullptr;
     Field field_ = Field::Pressure;
+    QTimer paceTimer_;       // a paced render waiting for its turn
+    QElapsedTimer clock_;
+    qint64 nextFrameAtMs_ = 0; // earliest start of the next render, on clock_
     bool follow_ = true;
     bool pointerInside_ = false;
     double pointerX_ = 0.0, pointerY_ = 0.0;

@@ -170,6 +170,13 @@ QPointF VtkView::toWorld(QPointF p) const {
     return {focal[0] + (p.x() - 0.5 * width()) * s, focal[1] + (0.5 * height() - p.y()) * s};
 }
 
+QPointF VtkView::toWidget(QPointF world) const {
+    double focal[3];
+    d_->renderer->GetActiveCamera()->GetFocalPoint(focal);
+    const double s = worldPerPixel();
+    return {0.5 * width() + (world.x() - focal[0]) / s, 0.5 * height() - (world.y() - focal[1]) / s};
+}
+
 void VtkView::mousePressEvent(QMouseEvent* e) {
     if (e->button() == Qt::LeftButton || e->button() == Qt::MiddleButton) {
         dragging_ = true;

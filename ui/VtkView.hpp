@@ -35,6 +35,8 @@ public:
 
     // World coordinates (m) of a point of the widget (logical pixels), from the camera.
     QPointF toWorld(QPointF widgetPos) const;
+    // The widget point (logical pixels) where world point `world` (m) is drawn.
+    QPointF toWidget(QPointF world) const;
     // World metres per logical pixel.
     double worldPerPixel() const;
 

@@ -94,20 +94,8 @@ void Simulation::stagePairResponse1D() {
         viscPower += p.sigmaVisc[k] * rate * p.area[k] * p.r0[k]; // >= 0: absorbed by the cell
         p.sigma[k] = 0.5 * (mi.response.stress(e) + mj.response.stress(e)) + p.sigmaVisc[k];
         if (mi.response.capped(e) || mj.response.capped(e)) {
-            for (const std::int32_t id : {p.i[k], p.j[k]}) {
-                if (a.cappedOnce[id]) continue;
-                a.cappedOnce[id] = 1;
-                ++cappedCount_;
-                if (cappedWarning_.empty()) {
-                    char buf[256];
-                    std::snprintf(buf, sizeof buf,
-                                  "warning: automaton %d entered the capped branch of the shock "
-                                  "adiabat at t = %.6g s (volumetric strain %.4g, K' capped at "
-                                  "%.3g Pa)",
-                                  id, time_ + dt_, e, mi.response.kMax);
-                    cappedWarning_ = buf;
-                }
-            }
+            noteCapped(p.i[k], e, mi.response.kMax);
+            noteCapped(p.j[k], e, mj.response.kMax);
         }
     }
     maxCompressionRate_ = maxRate;
@@ -158,6 +146,19 @@ void Simulation::stageHalfKickBoundaries() {
 }
 
 // ---------------------------------------------------------------------------------------------
+
+void Simulation::noteCapped(std::size_t id, double eps, double kMax) {
+    if (automata.cappedOnce[id]) return;
+    automata.cappedOnce[id] = 1;
+    ++cappedCount_;
+    if (!cappedWarning_.empty()) return;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "warning: automaton %zu entered the capped branch of the shock adiabat at t = "
+                  "%.6g s (volumetric strain %.4g, K' capped at %.3g Pa)",
+                  id, time_ + dt_, eps, kMax);
+    cappedWarning_ = buf;
+}
 
 double Simulation::drivenPower() const {
     double power = 0.0;

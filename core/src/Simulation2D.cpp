@@ -287,18 +287,24 @@ void Simulation::stagePairKinematics2D() {
     }
 }
 
-// Step 5 (PHYSICS.md 2.3, 4.1): eps_v = (1/Omega0) sum_j S (q_ij - q0_ij) over the pairs that carry
-// force (total form: no drift), its increment and rate, and sigma_m = f_EOS(eps_v) + q.
-void Simulation::stageAutomatonVolume() {
+// volSum = sum_j S (q_ij - q0_ij) over the pairs that carry force, per automaton (seed eq 3).
+void Simulation::sumPairVolumes() {
     auto& a = automata;
     const auto& p = pairs;
-    const std::size_t n = a.size();
     std::fill(a.volSum.begin(), a.volSum.end(), 0.0);
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
         a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);
         a.volSum[p.j[k]] += p.area[k] * (p.qj[k] - p.q0j[k]);
     }
+}
+
+// Step 5 (PHYSICS.md 2.3, 4.1): eps_v = (1/Omega0) sum_j S (q_ij - q0_ij) over the pairs that carry
+// force (total form: no drift), its increment and rate, and sigma_m = f_EOS(eps_v) + q.
+void Simulation::stageAutomatonVolume() {
+    auto& a = automata;
+    const std::size_t n = a.size();
+    sumPairVolumes();
     // A pair that broke open leaves its last S (q - q0) > 0 in the automaton's volume: dropping it
     // at once would jump eps_v, and sigma_m with it, by up to K'/6 in one step (an impulse that drove
     // the impact zone unstable). The offset fades by 10 % a step while it keeps the automaton in
@@ -339,18 +345,7 @@ void Simulation::stageAutomatonVolume() {
         a.viscQ[k] = q;
         a.sigmaM[k] = m.response.stress(ev) + q;
         if (ev <= -1.0 && collapsed < 0) collapsed = static_cast<std::int64_t>(k);
-        if (m.response.capped(ev) && !a.cappedOnce[k]) {
-            a.cappedOnce[k] = 1;
-            ++cappedCount_;
-            if (cappedWarning_.empty()) {
-                char buf[256];
-                std::snprintf(buf, sizeof buf,
-                              "warning: automaton %zu entered the capped branch of the shock "
-                              "adiabat at t = %.6g s (volumetric strain %.4g, K' capped at %.3g Pa)",
-                              k, time_ + dt_, ev, m.response.kMax);
-                cappedWarning_ = buf;
-            }
-        }
+        if (m.response.capped(ev)) noteCapped(k, ev, m.response.kMax);
     }
     maxCompressionRate_ = maxRate;
     viscousPower_ = viscPower;
@@ -707,12 +702,7 @@ void Simulation::initialise2D() {
         p.qj[k] = p.q0j[k] * f;
         p.active[k] = p.state[k] == PairState::Linked || f < 1.0;
     }
-    std::fill(a.volSum.begin(), a.volSum.end(), 0.0);
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
-        a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);
-        a.volSum[p.j[k]] += p.area[k] * (p.qj[k] - p.q0j[k]);
-    }
+    sumPairVolumes();
     for (std::size_t k = 0; k < n; ++k) {
         a.epsV[k] = a.volSum[k] / a.volume0[k];
         a.dEpsV[k] = 0.0;

@@ -168,6 +168,9 @@ private:
     double maxCompressionRate_ = 0.0; // max |eps_rate| over compressing cells in the last step
     void updateTimeStep2D();
     void initialise2D();
+    void sumPairVolumes();
+    // Marks automaton id as having entered the capped branch; the first one makes the warning.
+    void noteCapped(std::size_t id, double eps, double kMax);
     double sideStress(std::size_t k, bool sideJ) const; // sigma_i(j) or sigma_j(i), Pa
 
     double stiffestAtUpdate_ = 0.0; // max K'/rho over compressed automata at the last dt update

@@ -84,8 +84,10 @@ private:
 
 } // namespace
 
+// A new document is the reference penetration (resources/scenes/penetration.json): the scene the
+// application opens with.
 SceneDocument::SceneDocument(QObject* parent) : QObject(parent) {
-    reset(sceneTypes().front().defaultDocument());
+    reset(sceneTypeUi("penetration").defaultDocument());
 }
 
 QString SceneDocument::type() const {

@@ -14,11 +14,14 @@
 #include "LiveBench.hpp"
 #include "MainWindow.hpp"
 #include "OffscreenExport.hpp"
+#include "RunController.hpp"
+#include "ViewPanel.hpp"
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QTextStream>
+#include <QTimer>
 
 #include <cstdio>
 #include <cstring>
@@ -58,8 +61,11 @@ int main(int argc, char** argv) {
     const QCommandLineOption overwriteOpt("overwrite", "Replace an existing picture.");
     const QCommandLineOption benchOpt("bench-live", "Measure the live view and print a table.");
     const QCommandLineOption secondsOpt("seconds", "Seconds per bench-live measurement (default 4).", "S", "4");
+    const QCommandLineOption screenshotOpt(
+        "screenshot", "Open the window on SCENE, run it to --at-time, colour by --field, save a "
+                      "picture of the whole window to FILE and quit.", "FILE");
     p.addOptions({offscreenOpt, imageOpt, atOpt, fieldOpt, sizeOpt, setOpt, overwriteOpt, benchOpt,
-                  secondsOpt});
+                  secondsOpt, screenshotOpt});
     p.addPositionalArgument("scene", "Scene file to open.", "[SCENE.json]");
     p.process(*app);
 
@@ -102,5 +108,46 @@ int main(int argc, char** argv) {
     const QStringList args = p.positionalArguments();
     if (!args.isEmpty()) window.openScene(args.front());
     window.show();
+    if (p.isSet(screenshotOpt)) {
+        // A picture of the main window during a run (the README's screenshots): run to --at-time,
+        // pause, colour by --field, let the view render, grab the window.
+        const QString file = p.value(screenshotOpt);
+        const auto field = mca::fieldFromName(p.value(fieldOpt).toStdString());
+        if (!field) {
+            err << "--field " << p.value(fieldOpt) << ": unknown field\n";
+            return 2;
+        }
+        bool ok = true;
+        const double at = p.isSet(atOpt) ? p.value(atOpt).toDouble(&ok) : 0.0;
+        if (!ok || at < 0) {
+            err << "--at-time " << p.value(atOpt) << ": not a time in seconds\n";
+            return 2;
+        }
+        if (const auto size = mca::ui::parseImageSize(p.value(sizeOpt), nullptr)) window.resize(*size);
+        window.viewPanel()->setField(*field);
+        bool taken = false;
+        auto grab = [&] {
+            if (taken) return;
+            taken = true;
+            window.runController()->pause();
+            QTimer::singleShot(1500, &window, [&] {
+                const bool saved = window.grab().save(file, "PNG");
+                err << (saved ? "wrote " : "could not write ") << file << "\n";
+                QCoreApplication::exit(saved ? 0 : 1);
+            });
+        };
+        QObject::connect(window.runController(), &mca::ui::RunController::snapshotTaken, &window, [&] {
+            const mca::Snapshot* s = window.runController()->snapshot();
+            if (s && s->time >= at) grab();
+        });
+        QObject::connect(window.runController(), &mca::ui::RunController::runEnded, &window,
+                         [&](mca::RunState, const QString&) { grab(); });
+        QTimer::singleShot(500, &window, [&] {
+            if (!window.startRun()) {
+                err << "the scene cannot run\n";
+                QCoreApplication::exit(2);
+            }
+        });
+    }
     return app->exec();
 }

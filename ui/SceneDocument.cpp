@@ -156,6 +156,12 @@ Json SceneDocument::value(const QString& path) const {
     return v ? *v : Json();
 }
 
+Json SceneDocument::effectiveValue(const QString& path) const {
+    if (const Json* v = find(doc_, path)) return *v;
+    if (const Json* r = scene_ ? find(resolved_, path) : nullptr) return *r;
+    return Json();
+}
+
 void SceneDocument::setValue(const QString& path, const Json& v, const QString& what) {
     const Json before = value(path);
     if (before == v) return;
@@ -173,10 +179,12 @@ void SceneDocument::revalidate() {
     fieldErrors_.clear();
     try {
         scene_ = parseScene(text(), displayName().toStdString());
+        resolved_ = Json::parse(sceneToJson(*scene_));
         errorPath_.clear();
         errorMessage_.clear();
     } catch (const SceneError& e) {
         scene_.reset();
+        resolved_ = Json();
         errorPath_ = QString::fromStdString(e.path());
         errorMessage_ = QString::fromStdString(e.what());
     }

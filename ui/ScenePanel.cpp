@@ -113,7 +113,8 @@ void ScenePanel::refresh() {
     bool shownFormError = false;
     for (Row& row : rows_) {
         const Json v = doc_->value(row.spec.path);
-        const QString text = fieldText(row.spec, v);
+        // A choice the file leaves out shows the default the scene runs with.
+        const QString text = fieldText(row.spec, v.is_null() ? doc_->effectiveValue(row.spec.path) : v);
         if (auto* box = qobject_cast<QComboBox*>(row.editor)) {
             const QSignalBlocker block(box);
             if (row.spec.kind == FieldSpec::Kind::Material) {

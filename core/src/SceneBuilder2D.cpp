@@ -87,7 +87,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
                     &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
                     &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
-                    &a.epsP, &a.exx, &a.eyy, &a.exy})
+                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.traceEnergy})
         grow(*v, 0.0);
     a.fit.resize(9 * n, 0.0);
     grow(a.returnFactor, 1.0);

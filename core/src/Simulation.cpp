@@ -271,6 +271,9 @@ EnergyBalance Simulation::energy() const {
                                       p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
         }
     }
+    // In plane strain the side energies (s^2 + tau^2)/4G leave out the work of s on the -eps_v/3
+    // part of its strain (the out-of-plane deviator); it is stored too.
+    for (const double t : automata.traceEnergy) e.elastic += t;
     e.viscous = viscousWork_;
     e.plastic = plasticWork_;
     e.fracture = fractureWork_;
@@ -290,7 +293,8 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         kinetic[a.body[k]] += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] +
                                                  d * d / 8.0 * a.omega[k] * a.omega[k]);
         if (!config.oneDimensional && config.manyBody)
-            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]) +
+                                  a.traceEnergy[k];
     }
     if (config.oneDimensional) {
         elastic[0] = energy().elastic;

@@ -426,13 +426,20 @@ void Simulation::stagePairTrialStress() {
     auto& p = pairs;
     const auto& a = automata;
     const double vol = config.manyBody ? kThird : 0.0;
+    auto& tr = automata.traceEnergy;
     for (std::size_t k = 0; k < p.size(); ++k) {
         if (!p.active[k]) continue;
         const std::int32_t i = p.i[k], j = p.j[k];
         const double Gi = materials[a.material[i]].shearModulus;
         const double Gj = materials[a.material[j]].shearModulus;
-        p.sI[k] += 2.0 * Gi * (p.dEpsI[k] - vol * a.dEpsV[i]);
-        p.sJ[k] += 2.0 * Gj * (p.dEpsJ[k] - vol * a.dEpsV[j]);
+        const double dsI = 2.0 * Gi * (p.dEpsI[k] - vol * a.dEpsV[i]);
+        const double dsJ = 2.0 * Gj * (p.dEpsJ[k] - vol * a.dEpsV[j]);
+        if (p.state[k] == PairState::Linked) { // the work of s on eps_v/3 (see energy())
+            tr[i] += p.area[k] * vol * p.q0i[k] * (p.sI[k] + 0.5 * dsI) * a.dEpsV[i];
+            tr[j] += p.area[k] * vol * p.q0j[k] * (p.sJ[k] + 0.5 * dsJ) * a.dEpsV[j];
+        }
+        p.sI[k] += dsI;
+        p.sJ[k] += dsJ;
         p.tauI[k] += 2.0 * Gi * p.dGamI[k];
         p.tauJ[k] += 2.0 * Gj * p.dGamJ[k];
     }
@@ -489,6 +496,8 @@ void Simulation::stagePlasticity() {
             // what the return dissipates.
             work += a.volume0[k] * (sInt * sInt - yield * yield) / (6.0 * m.shearModulus);
             a.returnFactor[k] = yield / sInt;
+            // The whole deviator scales by M, its out-of-plane share of the energy too.
+            a.traceEnergy[k] *= a.returnFactor[k] * a.returnFactor[k];
             a.epsP[k] += (sInt - yield) / (3.0 * m.shearModulus + m.hardeningModulus);
             a.vonMises[k] = yield;
             a.dxx[k] *= a.returnFactor[k];

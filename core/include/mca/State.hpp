@@ -59,13 +59,14 @@ struct Automata {
     std::vector<std::uint8_t> broken;  // of those, now unlinked
     std::vector<double> fit;           // scratch of the hourglass stage: 9 per automaton
     std::vector<double> exx, eyy, exy; // strain tensor fitted to the automaton's pairs
+    std::vector<double> traceEnergy;   // J: work of its pairs' s on -eps_v/3 (plane strain)
 
     std::size_t size() const { return x.size(); }
 
     void resize(std::size_t n) {
         for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                         &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
-                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy})
+                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy, &traceEnergy})
             v->assign(n, 0.0);
         fit.assign(9 * n, 0.0);
         returnFactor.assign(n, 1.0);

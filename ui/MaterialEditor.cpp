@@ -61,18 +61,7 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
                                tr("Set %1 of %2").arg(r.spec.label, materialName()));
             }
         });
-        row.error = new QLabel(this);
-        row.error->setObjectName("error:material." + spec.path);
-        row.error->setWordWrap(true);
-        row.error->setStyleSheet("color: #d33;");
-        row.error->hide();
-        auto* cell = new QWidget(this);
-        auto* v = new QVBoxLayout(cell);
-        v->setContentsMargins(0, 0, 0, 0);
-        v->setSpacing(2);
-        v->addWidget(row.edit);
-        v->addWidget(row.error);
-        form->addRow(spec.unit.isEmpty() ? spec.label : spec.label + " (" + spec.unit + ")", cell);
+        row.error = addFieldRow(this, form, spec, row.edit, "error:material." + spec.path);
         rows_.push_back(row);
     }
     layout->addLayout(form);

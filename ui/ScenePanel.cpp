@@ -30,6 +30,24 @@ QString materialFieldPath(const SceneDocument& doc) {
     return {};
 }
 
+QLabel* addFieldRow(QWidget* owner, QFormLayout* form, const FieldSpec& spec, QWidget* editor,
+                    const QString& errorName) {
+    QWidget* parent = owner;
+    auto* error = new QLabel(parent);
+    error->setObjectName(errorName);
+    error->setWordWrap(true);
+    error->setStyleSheet("color: #d33;");
+    error->hide();
+    auto* cell = new QWidget(parent);
+    auto* v = new QVBoxLayout(cell);
+    v->setContentsMargins(0, 0, 0, 0);
+    v->setSpacing(2);
+    v->addWidget(editor);
+    v->addWidget(error);
+    form->addRow(spec.unit.isEmpty() ? spec.label : spec.label + " (" + spec.unit + ")", cell);
+    return error;
+}
+
 void markInvalid(QWidget* editor, bool invalid) {
     if (!editor || editor->property("invalid").toBool() == invalid) return;
     editor->setProperty("invalid", invalid);
@@ -83,19 +101,7 @@ void ScenePanel::rebuild() {
         }
         row.editor->setObjectName(spec.path);
         row.editor->setToolTip(spec.help + "\n(" + spec.path + ")");
-        row.error = new QLabel(this);
-        row.error->setObjectName("error:" + spec.path);
-        row.error->setWordWrap(true);
-        row.error->setStyleSheet("color: #d33;");
-        row.error->hide();
-        auto* cell = new QWidget(this);
-        auto* v = new QVBoxLayout(cell);
-        v->setContentsMargins(0, 0, 0, 0);
-        v->setSpacing(2);
-        v->addWidget(row.editor);
-        v->addWidget(row.error);
-        const QString label = spec.unit.isEmpty() ? spec.label : spec.label + " (" + spec.unit + ")";
-        form_->addRow(label, cell);
+        row.error = addFieldRow(this, form_, spec, row.editor, "error:" + spec.path);
         rows_.push_back(row);
     }
 }

@@ -60,5 +60,9 @@ QString materialFieldPath(const SceneDocument& doc);
 
 // Marks an editor as invalid (red frame) or valid.
 void markInvalid(QWidget* editor, bool invalid);
+// Adds `editor` (owned by `owner`) to `form` under the spec's label (with its unit), above a hidden error label named
+// `errorName` that shows the field's validation message; returns that label.
+QLabel* addFieldRow(QWidget* owner, QFormLayout* form, const FieldSpec& spec, QWidget* editor,
+                    const QString& errorName);
 
 } // namespace mca::ui

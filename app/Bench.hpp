@@ -20,6 +20,9 @@ struct Options {
     std::string outDir;
     // stability only:
     int randomScenes = 0; // random scenes (0: 1000, or 50 with --quick)
+    // throughput only:
+    int threads = 0;  // 0: 1 and 2 threads (or 1 and the core count); peer: 0 is 1 thread
+    long long steps = 0; // steps per case (0: the suite's default)
 };
 
 std::string suiteNames();
@@ -27,5 +30,7 @@ std::string suiteNames();
 int run(const Options& options);
 int table1(const Options& options);
 int stability(const Options& options);
+int throughput(const Options& options);
+int peer(const Options& options); // needs LAMMPS (lmp); exit 4 without it
 
 } // namespace mca::bench

@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
     bench->add_option("--scenes", benchOptions.randomScenes,
                       "stability: random scenes (default 1000, 50 with --quick)")
         ->check(CLI::Range(1, 10000000));
+    bench->add_option("--steps", benchOptions.steps, "throughput: steps per case (default: per scene)")
+        ->check(CLI::Range(1LL, 100000000LL));
 
     try {
         app.parse(argc, argv);
@@ -219,6 +221,7 @@ int main(int argc, char** argv) {
             benchOptions.name = benchName;
             benchOptions.csvPath = csvPath;
             benchOptions.quick = quick;
+            benchOptions.threads = threads;
             return mca::bench::run(benchOptions);
         }
     } catch (const mca::SceneError& e) {

@@ -170,6 +170,7 @@ private slots:
     void plainProgress();
     void profileTimesAndThreads();
     void bench();
+    void benchPeerWithoutLammps();
 };
 
 void tst_Cli::initTestCase() {
@@ -411,6 +412,29 @@ void tst_Cli::bench() {
     QVERIFY2(csv.error.isEmpty(), qPrintable(csv.error));
     QVERIFY2(csv.header.size() >= 2, qPrintable(csv.header.join(',')));
     QVERIFY2(csv.rows.size() >= 8, qPrintable(QString("%1 rows").arg(csv.rows.size())));
+}
+
+// `mca bench peer` needs LAMMPS; where the executable is missing it says so and exits 4 before
+// running anything (MCA_LAMMPS names the executable; here one that does not exist).
+void tst_Cli::benchPeerWithoutLammps() {
+    QProcess p;
+    p.setProgram(kCli);
+    p.setArguments({"bench", "peer", "--quick"});
+    p.setWorkingDirectory(kSourceDir);
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("MCA_LAMMPS", "/nonexistent/lmp");
+    p.setProcessEnvironment(env);
+    p.start();
+    QVERIFY2(p.waitForStarted(30000), qPrintable(p.errorString()));
+    QVERIFY(p.waitForFinished(30000));
+    const QString err = QString::fromUtf8(p.readAllStandardError());
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QVERIFY2(p.exitCode() == 4,
+             qPrintable(QString("exit code %1; stderr:\n%2").arg(p.exitCode()).arg(err)));
+    QVERIFY2(err.contains("LAMMPS not found") && err.contains("/nonexistent/lmp") &&
+                 err.contains("apt-get install lammps"),
+             qPrintable(err));
+    QVERIFY2(p.readAllStandardOutput().isEmpty(), "nothing runs without LAMMPS");
 }
 
 QTEST_APPLESS_MAIN(tst_Cli)

@@ -135,15 +135,22 @@ void tst_Penetration::stageListIsComplete() {
     QStringList names;
     for (const auto& st : sim->stages) names << st.name;
     QCOMPARE(names, QStringList({"half_kick_drift", "contact_search", "pair_kinematics",
-                                 "automaton_volume", "pair_trial_stress", "hourglass", "plasticity",
-                                 "fracture", "pair_forces", "half_kick_boundaries"}));
+                                 "automaton_volume", "pair_stress", "automaton_stress", "pair_forces",
+                                 "half_kick_boundaries"}));
+    QVERIFY(sim->config.plasticity && sim->config.fracture);
     SceneDesc elastic = smallPenetration(false, 1);
     elastic.solver.plasticity = false;
     elastic.solver.fracture = false;
     QStringList few;
     const auto elasticSim = buildSimulation(elastic);
     for (const auto& st : elasticSim->stages) few << st.name;
-    QVERIFY(!few.contains("plasticity") && !few.contains("fracture"));
+    QVERIFY(!elasticSim->config.plasticity && !elasticSim->config.fracture);
+    // Without the many-body term nothing needs the homogenised stress: no automaton_stress pass.
+    elastic.solver.manyBody = false;
+    QStringList fewer;
+    const auto plain = buildSimulation(elastic);
+    for (const auto& st : plain->stages) fewer << st.name;
+    QVERIFY(!fewer.contains("automaton_stress"));
 }
 
 void tst_Penetration::scatterDistributions_data() {

@@ -87,9 +87,8 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
                     &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
                     &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
-                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.traceEnergy})
+                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.traceEnergy, &a.tangentK})
         grow(*v, 0.0);
-    a.fit.resize(9 * n, 0.0);
     grow(a.returnFactor, 1.0);
     grow(a.xi, 1.0);
     grow(a.material, std::uint16_t{0});
@@ -166,10 +165,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
 void finishPairs(Simulation& sim, double d) {
     Pairs& p = sim.pairs;
     const std::size_t n = p.i.size();
-    for (auto* v : {&p.r0, &p.area, &p.r, &p.eps, &p.epsRate, &p.sigma, &p.sigmaVisc, &p.nx, &p.ny,
-                    &p.q0i, &p.q0j, &p.qi, &p.qj, &p.dEpsI, &p.dEpsJ, &p.dGamI, &p.dGamJ, &p.sI,
-                    &p.sJ, &p.tauI, &p.tauJ, &p.tau, &p.slipRate, &p.hgI, &p.hgJ})
-        v->assign(n, 0.0);
+    for (auto* v : p.doubleArrays()) v->assign(n, 0.0);
     p.state.assign(n, PairState::Linked);
     p.active.assign(n, 1);
     for (std::size_t k = 0; k < n; ++k) {
@@ -235,15 +231,20 @@ bool anyFracture(const Simulation& sim) {
 
 // The 2D stage list (PHYSICS.md 5), with the optional stages only where the scene needs them.
 void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fracture) {
+    sim.config.plasticity = plasticity;
+    sim.config.fracture = fracture;
     sim.stages.clear();
     sim.stages.push_back({"half_kick_drift", &Simulation::stageHalfKickDrift2D});
     if (contacts) sim.stages.push_back({"contact_search", &Simulation::stageContactSearch});
     sim.stages.push_back({"pair_kinematics", &Simulation::stagePairKinematics2D});
     sim.stages.push_back({"automaton_volume", &Simulation::stageAutomatonVolume});
-    sim.stages.push_back({"pair_trial_stress", &Simulation::stagePairTrialStress});
-    if (sim.config.hourglass > 0.0) sim.stages.push_back({"hourglass", &Simulation::stageHourglass});
-    if (plasticity) sim.stages.push_back({"plasticity", &Simulation::stagePlasticity});
-    if (fracture) sim.stages.push_back({"fracture", &Simulation::stageFracture});
+    sim.stages.push_back({"pair_stress", &Simulation::stagePairTrialStress});
+    // The homogenised stress: for the return, the Drucker-Prager criterion, or the out-of-plane
+    // work of the many-body term.
+    bool compressive = false;
+    for (const auto& m : sim.materials) compressive |= m.compressiveStrength > 0.0;
+    if (plasticity || (fracture && compressive) || sim.config.manyBody)
+        sim.stages.push_back({"automaton_stress", &Simulation::stageAutomatonStress});
     sim.stages.push_back({"pair_forces", &Simulation::stagePairForces2D});
     sim.stages.push_back({"half_kick_boundaries", &Simulation::stageHalfKickBoundaries2D});
 }

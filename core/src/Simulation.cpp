@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 namespace mca {
@@ -333,6 +334,41 @@ void Simulation::checkEnergy() {
         stop(Instability::Kind::EnergyBlowUp, worst, "total mechanical energy (J)", e.mechanical(),
              time_);
     }
+}
+
+std::uint64_t Simulation::stateHash() const {
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&h](std::uint64_t v) {
+        for (int b = 0; b < 8; ++b) {
+            h ^= (v >> (8 * b)) & 0xffU;
+            h *= 1099511628211ULL;
+        }
+    };
+    auto mixDoubles = [&](const std::vector<double>& v) {
+        for (const double x : v) {
+            const double y = x + 0.0; // -0 -> +0
+            std::uint64_t bits;
+            std::memcpy(&bits, &y, sizeof bits);
+            mix(bits);
+        }
+    };
+    const auto& a = automata;
+    for (const auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.theta, &a.omega, &a.fx, &a.fy, &a.torque,
+                          &a.epsV, &a.sigmaM, &a.epsP, &a.volOffset, &a.traceEnergy})
+        mixDoubles(*v);
+    const auto& p = pairs;
+    mix(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        mix((static_cast<std::uint64_t>(static_cast<std::uint32_t>(p.i[k])) << 32) |
+            static_cast<std::uint32_t>(p.j[k]));
+        mix(static_cast<std::uint64_t>(p.state[k]) | (static_cast<std::uint64_t>(p.active[k]) << 8));
+    }
+    for (const auto* v : {&p.r, &p.sigma, &p.tau, &p.sI, &p.sJ, &p.tauI, &p.tauJ, &p.qi, &p.qj})
+        mixDoubles(*v);
+    mixDoubles({time_, dt_});
+    mix(static_cast<std::uint64_t>(steps_));
+    mix(static_cast<std::uint64_t>(brokenPairs_));
+    return h;
 }
 
 void Simulation::stop(Instability::Kind kind, std::int64_t automaton, std::string quantity,

@@ -65,12 +65,6 @@ void pairPressure(const Simulation& sim, std::vector<float>& out) {
         out[k] = count[k] ? static_cast<float>(-sum[k] / count[k]) : 0.0f;
 }
 
-bool hasStage(const Simulation& sim, std::string_view name) {
-    for (const Simulation::Stage& st : sim.stages)
-        if (name == st.name) return true;
-    return false;
-}
-
 // Fills one field; returns whether the scene really has it (else the values are zeros).
 bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
     const Automata& a = sim.automata;
@@ -103,12 +97,12 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
         pairPressure(sim, out);
         return sim.pairs.size() > 0;
     case Field::VonMises:
-        // Kept current by the plasticity stage (which homogenises the pair stresses each step).
-        if (!twoD || !hasStage(sim, "plasticity")) break;
+        // Kept current by the radial return (which homogenises the pair stresses each step).
+        if (!twoD || !sim.config.plasticity) break;
         copyAsFloat(a.vonMises, out);
         return true;
     case Field::PlasticStrain:
-        if (!twoD || !hasStage(sim, "plasticity")) break;
+        if (!twoD || !sim.config.plasticity) break;
         copyAsFloat(a.epsP, out);
         return true;
     case Field::Damage:

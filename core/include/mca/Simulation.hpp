@@ -94,6 +94,11 @@ public:
         // (1 = the full closed form; see docs/physics-notes.md for why the default is 0).
         double splitRelaxation = 0.0;
         double hourglass = 0.0;          // hourglass-control stiffness / K' (docs/physics-notes.md)
+        bool plasticity = false;         // 2D: the radial return (PHYSICS.md 3.1)
+        bool fracture = false;           // 2D: the fracture criteria (PHYSICS.md 3.2)
+        // 2D: search contacts among every automaton, not only those with a free side (surface or
+        // broken pair); the same result, for the test that proves the skip changes nothing.
+        bool fullContactSearch = false;
     };
 
     Automata automata;
@@ -109,16 +114,16 @@ public:
     void stagePairResponse1D();
     void stagePairForces1D();
     void stageHalfKickBoundaries();
-    // 2D stages (PHYSICS.md 5, in order).
+    // 2D stages (PHYSICS.md 5, in order). Each is one pass over the pairs or over the automata
+    // (Simulation2D.cpp): a pair pass writes only its pair's data, an automaton pass gathers its
+    // pairs' results in pair order, so that any number of threads gives the same bits.
     void stageHalfKickDrift2D();
     void stageContactSearch();
     void stagePairKinematics2D();
-    void stageAutomatonVolume();
-    void stagePairTrialStress();
-    void stageHourglass();
-    void stagePlasticity();
-    void stageFracture();
-    void stagePairForces2D();
+    void stageAutomatonVolume();   // eps_v, sigma_m, K' (and the hourglass fit)
+    void stagePairTrialStress();   // trial s and tau (and the hourglass side forces)
+    void stageAutomatonStress();   // homogenised deviator and the radial return
+    void stagePairForces2D();      // return scaling, fracture, the pair forces
     void stageHalfKickBoundaries2D();
 
     // Homogenised deviatoric stress (dxx, dyy, dxy) and von Mises stress of every automaton from
@@ -151,6 +156,12 @@ public:
     // The first capped-branch entry as a message ("" while none), for the one warning of a run.
     const std::string& cappedWarning() const { return cappedWarning_; }
 
+    // A 64-bit FNV-1a hash of the bits of the evolving state (positions, velocities, rotations,
+    // strains, pair forces and states, contacts, time): equal hashes mean the same trajectory, bit
+    // for bit (the determinism check across thread counts and optimisations). -0 counts as +0.
+    // The energy bookkeeping sums are not part of it (they never feed back into the motion).
+    std::uint64_t stateHash() const;
+
     // Central specific force of pair k (Pa, tension positive) as applied in the last step.
     double pairStress(std::size_t k) const { return pairs.sigma[k]; }
 
@@ -180,12 +191,42 @@ private:
     double plasticWork_ = 0.0;     // J dissipated by the radial return
     double fractureWork_ = 0.0;    // J released when pairs unlinked
     double dampingWork_ = 0.0;     // J removed by damped and absorbing edges
-    // Cell list of the contact search.
-    std::vector<std::int32_t> cellStart_, cellNext_;
+    // Cell list of the contact search (cellHead_ is all -1 between searches).
+    std::vector<std::int32_t> cellHead_, cellNext_, candidates_;
+    std::vector<std::uint8_t> contactCandidate_; // free side, or a neighbour with one
+    struct FoundContact {
+        std::int32_t i, j;
+        std::uint32_t offset; // neighbour cell of j seen from i, 0..8
+    };
+    std::vector<FoundContact> found_;
     std::vector<double> xAtBuild_, yAtBuild_;
+    double maxMove2_ = 0.0; // largest squared displacement since the last build
     bool contactsBuilt_ = false;
+    // Scratch of a contact rebuild, sized once: the new contacts and the old contact block.
+    std::vector<std::int32_t> freshI_, freshJ_;
+    std::vector<std::int64_t> carried_;
+    std::vector<double> oldContact_[9];
+    std::vector<std::uint8_t> oldActive_;
     // Lattice neighbours of each automaton (CSR), to tell a contact from a lattice pair.
     std::vector<std::int32_t> nbrStart_, nbrList_;
+    // The pairs of each automaton in pair order (CSR; entry 2k + side, side 1 where it is j):
+    // lattice pairs (fixed) and contacts (rebuilt with the contact list).
+    std::vector<std::int32_t> latStart_, latList_, conStart_, conList_;
+    void buildIncidence();        // the lattice lists and the contact lists
+    void buildContactIncidence(); // the contact lists alone, after a contact search
+    template <class F> void forEachPairOf(std::size_t id, F&& f) const;
+    // Per-block partial results of the passes: blocks of fixed size, so that sums are added in
+    // the same order for any number of threads.
+    struct alignas(64) BlockSums {
+        double sum[3];
+        double max[2];
+        std::int64_t first; // smallest index with an event, -1 if none
+        std::int64_t count;
+        std::int64_t other; // smallest index with a second kind of event, -1 if none
+    };
+    std::vector<BlockSums> blocks_;
+    std::vector<std::uint8_t> brokeNow_; // lattice pairs that broke in this step's force pass
+    template <class F> std::size_t forBlocks(std::size_t n, F&& body);
     double viscousWork_ = 0.0;
     double viscousPower_ = 0.0; // W absorbed by the viscosity in the last step
     double boundaryWork_ = 0.0;

@@ -57,8 +57,8 @@ struct Automata {
     std::vector<double> xi;       // strength scatter multiplier (PHYSICS.md 4.3)
     std::vector<std::uint8_t> linked0; // linked pairs at the start
     std::vector<std::uint8_t> broken;  // of those, now unlinked
-    std::vector<double> fit;           // scratch of the hourglass stage: 9 per automaton
-    std::vector<double> exx, eyy, exy; // strain tensor fitted to the automaton's pairs
+    std::vector<double> exx, eyy, exy; // strain tensor fitted to the automaton's pairs (NaN: none)
+    std::vector<double> tangentK;      // K'(eps_v) of the last volume update, Pa
     std::vector<double> traceEnergy;   // J: work of its pairs' s on -eps_v/3 (plane strain)
 
     std::size_t size() const { return x.size(); }
@@ -66,9 +66,9 @@ struct Automata {
     void resize(std::size_t n) {
         for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                         &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
-                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy, &traceEnergy})
+                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy,
+                        &traceEnergy, &tangentK})
             v->assign(n, 0.0);
-        fit.assign(9 * n, 0.0);
         returnFactor.assign(n, 1.0);
         xi.assign(n, 1.0);
         material.assign(n, 0);
@@ -107,17 +107,25 @@ struct Pairs {
     std::vector<double> hgI, hgJ;     // hourglass-control part of the central force per side, Pa
     std::vector<double> tau;          // applied tangential specific force, Pa
     std::vector<double> slipRate;     // relative slip rate at the contact point, m/s
+    // Per-pair results gathered by each automaton in pair order (so that any number of threads
+    // adds them in the same order): force on i (on j the opposite), torques on i and j, and the
+    // work of the sides' s on eps_v/3 in the last step.
+    std::vector<double> fx, fy, torqueI, torqueJ, traceI, traceJ;
     std::vector<std::uint8_t> active; // 1 while the pair carries force (linked, or in contact)
+
+    // The per-pair arrays of doubles (i, j, state and active aside), for code that resizes them.
+    std::vector<std::vector<double>*> doubleArrays() {
+        return {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j, &qi, &qj,
+                &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau, &slipRate, &hgI,
+                &hgJ, &fx, &fy, &torqueI, &torqueJ, &traceI, &traceJ};
+    }
 
     std::size_t size() const { return i.size(); }
 
     void resize(std::size_t n) {
         i.assign(n, 0);
         j.assign(n, 0);
-        for (auto* v : {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j,
-                        &qi, &qj, &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau,
-                        &slipRate, &hgI, &hgJ})
-            v->assign(n, 0.0);
+        for (auto* v : doubleArrays()) v->assign(n, 0.0);
         state.assign(n, PairState::Linked);
         active.assign(n, 1);
     }

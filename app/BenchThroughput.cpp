@@ -1,0 +1,116 @@
+// `mca bench throughput` (DESIGN.md "Benchmarks"): automaton-steps per second and per-stage times
+// of the shipped scenes at two resolutions, on 1 and 2 threads, and whether every thread count
+// gives the same bits (the state hash after the last step).
+#include "Bench.hpp"
+
+#include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace mca::bench {
+
+namespace {
+
+struct Case {
+    std::string name;
+    std::string scene;                  // file under resources/scenes
+    std::vector<std::string> overrides; // --set of the case
+    long long steps;                    // default step count
+};
+
+struct Result {
+    std::size_t automata = 0, pairs = 0;
+    long long steps = 0;
+    double wall = 0.0;
+    std::uint64_t hash = 0;
+    std::vector<Simulation::Stage> stages;
+};
+
+Result runCase(const Case& c, long long steps, int threads) {
+    omp_set_num_threads(threads);
+    const SceneDesc scene = loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/" + c.scene, c.overrides);
+    auto sim = buildSimulation(scene);
+    Result r;
+    r.automata = sim->automata.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long long s = 0; s < steps && !sim->stopped(); ++s) sim->step();
+    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.steps = sim->steps();
+    r.pairs = sim->pairs.size();
+    r.hash = sim->stateHash();
+    r.stages = sim->stages;
+    return r;
+}
+
+} // namespace
+
+int throughput(const Options& o) {
+    const bool q = o.quick;
+    const std::vector<Case> cases = {
+        {"chain N=10000", "chain-hugoniot.json", {"chain.automata=10000"}, q ? 200 : 4000},
+        {"chain N=100000", "chain-hugoniot.json", {"chain.automata=100000"}, q ? 20 : 400},
+        {"compression d=0.5mm", "compression.json", {}, q ? 50 : 1000},
+        {"compression d=0.25mm", "compression.json", {"solver.automaton_size=0.25e-3"}, q ? 50 : 1000},
+        {"penetration d=0.5mm", "penetration.json", {}, q ? 20 : 2000},
+        {"penetration d=1mm", "penetration.json", {"solver.automaton_size=1e-3"}, q ? 20 : 1000},
+    };
+    std::vector<int> threadCounts;
+    if (o.threads > 0) threadCounts = {o.threads};
+    else threadCounts = {1, std::max(2, omp_get_num_procs() >= 2 ? 2 : 1)};
+    std::printf("throughput: automaton-steps per second (Mas/s) from t = 0, %d cores on this machine\n"
+                "hash: FNV-1a of the state after the last step; every thread count must give the same\n\n",
+                omp_get_num_procs());
+    std::printf("%-22s %8s %8s %7s %4s %9s %9s %8s  %-16s\n", "case", "automata", "pairs", "steps", "thr",
+                "wall (s)", "Mas/s", "speedup", "hash");
+    std::ofstream csv;
+    if (!o.csvPath.empty()) {
+        csv.open(o.csvPath);
+        csv << "case,automata,pairs,steps,threads,wall_seconds,automaton_steps_per_second,hash";
+    }
+    bool allSame = true;
+    for (const Case& c : cases) {
+        const long long steps = o.steps > 0 ? o.steps : c.steps;
+        std::vector<Result> results;
+        for (const int t : threadCounts) {
+            const Result r = runCase(c, steps, t);
+            const double mas = static_cast<double>(r.automata) * static_cast<double>(r.steps) / r.wall;
+            const double speedup = results.empty() ? 1.0 : results.front().wall / r.wall;
+            const bool same = results.empty() || results.front().hash == r.hash;
+            allSame &= same;
+            std::printf("%-22s %8zu %8zu %7lld %4d %9.3f %9.3f %8.2f  %016" PRIx64 "%s\n", c.name.c_str(),
+                        r.automata, r.pairs, r.steps, t, r.wall, mas / 1e6, speedup, r.hash,
+                        same ? "" : "  DIFFERS");
+            if (csv) {
+                char hash[32];
+                std::snprintf(hash, sizeof hash, "%016" PRIx64, r.hash);
+                csv << "\n" << c.name << "," << r.automata << "," << r.pairs << "," << r.steps << "," << t
+                    << "," << r.wall << "," << mas << "," << hash;
+            }
+            results.push_back(r);
+        }
+        // Per-stage times of each thread count, in ns per automaton-step.
+        std::printf("    stage ns/automaton-step:");
+        for (std::size_t s = 0; s < results.front().stages.size(); ++s) {
+            std::printf(" %s", results.front().stages[s].name);
+            for (const Result& r : results)
+                std::printf(" %.1f", 1e9 * r.stages[s].seconds /
+                                         (static_cast<double>(r.automata) * static_cast<double>(r.steps)));
+            std::printf(";");
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+    }
+    if (csv) csv << "\n";
+    std::printf("\nsame bits on every thread count: %s\n", allSame ? "yes" : "NO");
+    return allSame ? 0 : 1;
+}
+
+} // namespace mca::bench

@@ -247,6 +247,12 @@ EnergyBalance Simulation::energy() const {
         e.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
         e.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
     }
+    // Velocity Verlet's kinetic energy at a whole step, with v_(n-1/2) = v_n - dt/2 F_n/m and
+    // v_(n+1/2) = v_n + dt/2 F_n/m: (m/2) v_(n-1/2).v_(n+1/2) = (m/2) v_n^2 - dt^2 F_n^2/(8m). For a
+    // linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
+    // scheme; (m/2) v_n^2 alone oscillates by dt^2 F^2/8m (up to 3e-4 of the energy in the long run
+    // of issue 6, bounded, no drift). Prescribed automata (inverse mass 0) have no such term.
+    e.kinetic -= verletKineticTerm();
     if (config.oneDimensional) {
         for (std::size_t k = 0; k < pairs.size(); ++k) {
             const auto& mi = materials[a.material[pairs.i[k]]];
@@ -271,6 +277,7 @@ EnergyBalance Simulation::energy() const {
             e.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
                                       p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
         }
+        e.elastic += hourglassEnergy();
     }
     // In plane strain the side energies (s^2 + tau^2)/4G leave out the work of s on the -eps_v/3
     // part of its strain (the out-of-plane deviator); it is stored too.
@@ -311,8 +318,45 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
     }
 }
 
+double Simulation::verletKineticTerm() const {
+    const auto& a = automata;
+    double t = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        t += a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
+             a.torque[k] * a.torque[k] * a.invInertia[k];
+    return 0.125 * dt_ * dt_ * t;
+}
+
+// Each side's hourglass term hg = h K' r (r the residual of the fit) stores (S q0/2) h K' r^2 =
+// (S q0/2) hg^2/(h K'): for a fixed K' and pair direction the side force is its gradient, so it is
+// elastic energy like the pair springs' (without it the long run of issue 6 lost up to 6e-4 of its
+// energy whenever the pulse deformed the lattice non-affinely).
+double Simulation::hourglassSideEnergy(std::size_t k) const {
+    const auto& p = pairs;
+    const auto& a = automata;
+    const double h = config.hourglass;
+    if (!(h > 0.0) || config.oneDimensional || !p.active[k] || p.state[k] != PairState::Linked) return 0.0;
+    double e = 0.0;
+    for (int side = 0; side < 2; ++side) {
+        const std::int32_t id = side ? p.j[k] : p.i[k];
+        const double hg = side ? p.hgJ[k] : p.hgI[k];
+        const double stiff = h * a.tangentK[static_cast<std::size_t>(id)];
+        if (stiff > 0.0) e += 0.5 * p.area[k] * (side ? p.q0j[k] : p.q0i[k]) * hg * hg / stiff;
+    }
+    return e;
+}
+
+double Simulation::hourglassEnergy() const {
+    double e = 0.0;
+    for (std::size_t k = 0; k < latticePairs_; ++k) e += hourglassSideEnergy(k);
+    return e;
+}
+
 void Simulation::checkEnergy() {
-    const EnergyBalance e = energy();
+    EnergyBalance e = energy();
+    // The blow-up check uses (m/2) v_n^2: the leapfrog form is no energy once dt is past the
+    // stability limit (it can turn negative there), which is what this check is for.
+    e.kinetic += verletKineticTerm();
     const double input = e.initial + std::max(e.boundaryWork, 0.0);
     double scale = 0.0;
     for (std::size_t k = 0; k < automata.size(); ++k) {

@@ -703,11 +703,14 @@ void Simulation::stagePairForces2D() {
                         broken = eq >= sc * weakest;
                     }
                     if (broken) {
-                        p.state[k] = PairState::Unlinked;
                         brokeNow_[k] = 1;
                         ++s.count;
+                        // Its stored energy is released: the sides' and the hourglass terms'
+                        // (which still act in this step's force, then vanish).
                         s.sum[1] += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], mi.shearModulus) +
-                                                 p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus));
+                                                 p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus)) +
+                                    hourglassSideEnergy(k);
+                        p.state[k] = PairState::Unlinked;
                         p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
                         if (p.r[k] >= p.r0[k]) { // open: no compression to carry
                             p.active[k] = 0;

@@ -171,6 +171,10 @@ private:
     void stop(Instability::Kind kind, std::int64_t automaton, std::string quantity, double value,
               double at);
     double drivenPower() const; // power done on the system by the driven automata, W
+    double verletKineticTerm() const; // dt^2/8 sum F^2/m (+ torques), J: see energy()
+    // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
+    double hourglassSideEnergy(std::size_t k) const;
+    double hourglassEnergy() const; // over the linked pairs, J
 
     double time_ = 0.0;
     double dt_ = 0.0;

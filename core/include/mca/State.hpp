@@ -5,6 +5,7 @@
 // reference geometry), stresses are tension-positive.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -63,6 +64,20 @@ struct Automata {
 
     std::size_t size() const { return x.size(); }
 
+    // Bytes held by the per-automaton arrays (capacity), for the memory report of mca bench.
+    std::size_t bytes() const {
+        std::size_t b = 0;
+        for (const auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
+                              &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
+                              &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &returnFactor, &vonMises,
+                              &epsP, &xi, &exx, &eyy, &exy, &tangentK, &traceEnergy})
+            b += v->capacity() * sizeof(double);
+        b += (material.capacity() + body.capacity()) * sizeof(std::uint16_t);
+        b += boundary.capacity() + edge.capacity() + cappedOnce.capacity() + linked0.capacity() +
+             broken.capacity();
+        return b;
+    }
+
     void resize(std::size_t n) {
         for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                         &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
@@ -114,13 +129,20 @@ struct Pairs {
     std::vector<std::uint8_t> active; // 1 while the pair carries force (linked, or in contact)
 
     // The per-pair arrays of doubles (i, j, state and active aside), for code that resizes them.
-    std::vector<std::vector<double>*> doubleArrays() {
+    std::array<std::vector<double>*, 31> doubleArrays() {
         return {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j, &qi, &qj,
                 &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau, &slipRate, &hgI,
                 &hgJ, &fx, &fy, &torqueI, &torqueJ, &traceI, &traceJ};
     }
 
     std::size_t size() const { return i.size(); }
+
+    // Bytes held by the per-pair arrays (capacity), for the memory report of mca bench.
+    std::size_t bytes() {
+        std::size_t b = 0;
+        for (const auto* v : doubleArrays()) b += v->capacity() * sizeof(double);
+        return b + (i.capacity() + j.capacity()) * sizeof(std::int32_t) + state.capacity() + active.capacity();
+    }
 
     void resize(std::size_t n) {
         i.assign(n, 0);

@@ -1,0 +1,155 @@
+// The fast solver's guarantees (issue 5): the same bits for any number of threads, skips that
+// change nothing, and no memory allocation inside a step.
+#include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
+
+#include <QtTest>
+#include <omp.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+using namespace mca;
+
+// A counting global allocator: every operator new of the process is counted.
+namespace {
+std::atomic<long long> gAllocations{0};
+}
+void* operator new(std::size_t n) {
+    ++gAllocations;
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+SceneDesc penetration(double velocity, double d = 1e-3) {
+    SceneDesc s = loadScene(MCA_SOURCE_DIR "/resources/scenes/penetration.json");
+    s.solver.automatonSize = d;
+    s.penetration.rod.velocity = velocity;
+    return s;
+}
+
+struct Outcome {
+    std::uint64_t hash;
+    EnergyBalance energy;
+    std::int64_t broken;
+    std::size_t contacts;
+};
+
+Outcome run(const SceneDesc& scene, int threads, int steps, bool fullContactSearch = false) {
+    omp_set_num_threads(threads);
+    auto sim = buildSimulation(scene);
+    sim->config.fullContactSearch = fullContactSearch;
+    for (int k = 0; k < steps && !sim->stopped(); ++k) sim->step();
+    omp_set_num_threads(1);
+    return {sim->stateHash(), sim->energy(), sim->brokenPairs(), sim->contactPairs()};
+}
+
+} // namespace
+
+class tst_Solver : public QObject {
+    Q_OBJECT
+private slots:
+    void sameBitsForAnyThreadCount_data();
+    void sameBitsForAnyThreadCount();
+    void contactSearchSkipChangesNothing_data();
+    void contactSearchSkipChangesNothing();
+    void hashSeesAChange();
+    void noAllocationInsideAStep();
+};
+
+void tst_Solver::sameBitsForAnyThreadCount_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::addColumn<int>("steps");
+    QTest::newRow("penetration 1520 m/s") << "penetration" << 500;
+    QTest::newRow("compression") << "compression" << 300;
+    QTest::newRow("chain") << "chain" << 2000;
+}
+
+// The state after hundreds of steps (impact, fracture, contacts) is the same, bit for bit, on 1, 2
+// and 3 threads, and so is the energy bookkeeping.
+void tst_Solver::sameBitsForAnyThreadCount() {
+    QFETCH(QString, scene);
+    QFETCH(int, steps);
+    SceneDesc s;
+    if (scene == "penetration") {
+        s = penetration(1520.0);
+    } else if (scene == "compression") {
+        s = loadScene(MCA_SOURCE_DIR "/resources/scenes/compression.json");
+        s.compression.width = 0.02; // 4600 automata: every pass runs in parallel
+        s.solver.automatonSize = 0.25e-3;
+    } else {
+        s = loadScene(MCA_SOURCE_DIR "/resources/scenes/chain-hugoniot.json", {"chain.automata=20000"});
+    }
+    const Outcome one = run(s, 1, steps);
+    if (scene == "penetration")
+        QVERIFY2(one.broken > 100 && one.contacts > 100,
+                 qPrintable(QString("%1 broken, %2 contacts").arg(one.broken).arg(one.contacts)));
+    for (const int threads : {2, 3}) {
+        const Outcome many = run(s, threads, steps);
+        QCOMPARE(many.hash, one.hash);
+        QCOMPARE(many.broken, one.broken);
+        QCOMPARE(many.energy.kinetic, one.energy.kinetic);
+        QCOMPARE(many.energy.elastic, one.energy.elastic);
+        QCOMPARE(many.energy.plastic, one.energy.plastic);
+        QCOMPARE(many.energy.fracture, one.energy.fracture);
+        QCOMPARE(many.energy.viscous, one.energy.viscous);
+        QCOMPARE(many.energy.damping, one.energy.damping);
+    }
+}
+
+void tst_Solver::contactSearchSkipChangesNothing_data() {
+    QTest::addColumn<double>("velocity");
+    QTest::newRow("1520 m/s") << 1520.0;
+    QTest::newRow("3000 m/s") << 3000.0;
+}
+
+// The contact search runs only from automata with a free side (and crushed or plastically sheared
+// ones); the search over every automaton finds the same contacts in the same order: same bits.
+void tst_Solver::contactSearchSkipChangesNothing() {
+    QFETCH(double, velocity);
+    const SceneDesc s = penetration(velocity);
+    const Outcome skip = run(s, 2, 500);
+    const Outcome full = run(s, 2, 500, true);
+    QVERIFY2(skip.contacts > 100, qPrintable(QString::number(skip.contacts)));
+    QCOMPARE(skip.contacts, full.contacts);
+    QCOMPARE(skip.hash, full.hash);
+}
+
+// The hash can fail: one automaton moved by one ulp changes it.
+void tst_Solver::hashSeesAChange() {
+    auto sim = buildSimulation(penetration(1520.0));
+    const std::uint64_t before = sim->stateHash();
+    sim->automata.x[7] = std::nextafter(sim->automata.x[7], 1.0);
+    QVERIFY(sim->stateHash() != before);
+}
+
+// After a few steps (scratch arrays sized), a step allocates nothing: 300 steps of the penetration
+// through the impact, with fracture and contact rebuilds, on two threads. Also reports the bytes
+// per automaton and per pair.
+void tst_Solver::noAllocationInsideAStep() {
+    omp_set_num_threads(2);
+    auto sim = buildSimulation(penetration(1520.0));
+    for (int k = 0; k < 20; ++k) sim->step();
+    const std::int64_t brokenBefore = sim->brokenPairs();
+    const long long before = gAllocations.load();
+    for (int k = 0; k < 300 && !sim->stopped(); ++k) sim->step();
+    const long long allocations = gAllocations.load() - before;
+    omp_set_num_threads(1);
+    QVERIFY(!sim->stopped());
+    QVERIFY2(sim->brokenPairs() > brokenBefore + 100, "the window must include fracture");
+    qInfo("bytes per automaton %.0f, per pair %.0f (%zu automata, %zu pairs)",
+          double(sim->automata.bytes()) / double(sim->automata.size()),
+          double(sim->pairs.bytes()) / double(sim->pairs.size()), sim->automata.size(), sim->pairs.size());
+    QCOMPARE(allocations, 0LL);
+}
+
+QTEST_APPLESS_MAIN(tst_Solver)
+#include "tst_Solver.moc"

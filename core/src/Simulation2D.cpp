@@ -748,7 +748,7 @@ void Simulation::stagePairForces2D() {
                     tau *= f;
                 }
             }
-            const double damp = zeta * 0.5 * (mi.density * mi.shearSpeed() + mj.density * mj.shearSpeed()) *
+            const double damp = zeta * 0.5 * (impedance_[a.material[i]] + impedance_[a.material[j]]) *
                                 p.slipRate[k];
             dashPower += damp * p.slipRate[k] * p.area[k];
             tau += damp;
@@ -885,6 +885,9 @@ void Simulation::buildIncidence() {
         latList_[static_cast<std::size_t>(fill[j]++)] = static_cast<std::int32_t>(2 * k + 1);
     }
     cellNext_.assign(n, -1);
+    impedance_.resize(materials.size()); // rho0 c_s per material, for the slip dashpot
+    for (std::size_t m = 0; m < materials.size(); ++m)
+        impedance_[m] = materials[m].density * materials[m].shearSpeed();
     buildContactIncidence();
 }
 

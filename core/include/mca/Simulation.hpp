@@ -219,6 +219,7 @@ private:
     void buildIncidence();        // the lattice lists and the contact lists
     void buildContactIncidence(); // the contact lists alone, after a contact search
     template <class F> void forEachPairOf(std::size_t id, F&& f) const;
+    std::vector<double> impedance_; // per material: rho0 c_s, Pa s/m
     // Per-block partial results of the passes: blocks of fixed size, so that sums are added in
     // the same order for any number of threads.
     struct alignas(64) BlockSums {

@@ -328,6 +328,8 @@ void Simulation::stagePairKinematics2D() {
             const double r = std::sqrt(dx * dx + dy * dy);
             const double nx = dx / r, ny = dy / r;
             const double dh = r - p.r[k];
+            // Rotation of the pair axis over the step, from its directions before and after.
+            const double dPhi = std::atan2(p.nx[k] * ny - p.ny[k] * nx, p.nx[k] * nx + p.ny[k] * ny);
             p.r[k] = r;
             p.nx[k] = nx;
             p.ny[k] = ny;
@@ -353,11 +355,7 @@ void Simulation::stagePairKinematics2D() {
                     continue;
                 }
             }
-            const double tx = -ny, ty = nx;
-            const double slip = (a.vx[j] - a.vx[i]) * tx + (a.vy[j] - a.vy[i]) * ty -
-                                a.omega[i] * p.qi[k] - a.omega[j] * p.qj[k];
-            const double dl = slip * dt;
-            p.slipRate[k] = slip;
+            const double qiOld = p.qi[k], qjOld = p.qj[k];
             const double Gi = materials[a.material[i]].shearModulus;
             const double Gj = materials[a.material[j]].shearModulus;
             const double ai = p.q0i[k], aj = p.q0j[k];
@@ -374,6 +372,16 @@ void Simulation::stagePairKinematics2D() {
             p.dEpsJ[k] = dEj;
             p.qi[k] += ai * dEi;
             p.qj[k] += aj * dEj;
+            // Delta l = [(V_j - V_i).t - omega_i q_ij - omega_j q_ji] Delta t (PHYSICS.md 2.2) as a
+            // midpoint quadrature over the step: (V_j - V_i).t Delta t is r Delta phi, and the lever
+            // arms are the mid-step q. With t and q taken at the end of the step instead, each step
+            // was off by Delta phi Delta h / r, a first-order error that built up a spurious tau
+            // and an energy drift growing as (t dt)^2 (issue 6, the long run: 1.05e-4 at 1e6 steps
+            // from this alone; docs/physics-notes.md).
+            const double qiMid = 0.5 * (qiOld + p.qi[k]), qjMid = 0.5 * (qjOld + p.qj[k]);
+            const double dl = (p.qi[k] + p.qj[k]) *
+                              (dPhi - (a.omega[i] * qiMid + a.omega[j] * qjMid) * dt / (qiMid + qjMid));
+            p.slipRate[k] = dl / dt;
             const double Rt = relax * (p.tauJ[k] - p.tauI[k]);
             const double qi = p.qi[k], qj = p.qj[k];
             const double denT = 2.0 * Gi * qj + 2.0 * Gj * qi;

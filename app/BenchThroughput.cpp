@@ -34,10 +34,11 @@ struct Result {
     std::vector<Simulation::Stage> stages;
 };
 
-Result runCase(const Case& c, long long steps, int threads) {
+Result runCase(const Case& c, long long steps, int threads, bool fullContactSearch = false) {
     omp_set_num_threads(threads);
     const SceneDesc scene = loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/" + c.scene, c.overrides);
     auto sim = buildSimulation(scene);
+    sim->config.fullContactSearch = fullContactSearch;
     Result r;
     r.automata = sim->automata.size();
     const auto t0 = std::chrono::steady_clock::now();
@@ -110,7 +111,42 @@ int throughput(const Options& o) {
     }
     if (csv) csv << "\n";
     std::printf("\nsame bits on every thread count: %s\n", allSame ? "yes" : "NO");
-    return allSame ? 0 : 1;
+
+    // The skips: the same physics with the skipped work done, one thread; the bits must agree.
+    struct Skip {
+        const char* name;
+        Case skipped, computed;
+        bool fullContacts; // the computed variant searches contacts among every automaton
+    };
+    const std::string ys = "materials.steel-4340.yield_stress=1e12";
+    const std::string ts = "materials.steel-4340.tensile_strength=1e12";
+    const std::vector<Skip> skips = {
+        {"contact search from free-side automata only",
+         {"", "penetration.json", {}, q ? 20 : 1000},
+         {"", "penetration.json", {}, q ? 20 : 1000}, true},
+        {"no return where nothing can yield",
+         {"", "compression.json", {"solver.automaton_size=0.25e-3", "solver.plasticity=false"}, q ? 20 : 1000},
+         {"", "compression.json", {"solver.automaton_size=0.25e-3", ys}, q ? 20 : 1000}, false},
+        {"no fracture pass where nothing can break",
+         {"", "compression.json", {"solver.automaton_size=0.25e-3", ys, "solver.plasticity=false"}, q ? 20 : 1000},
+         {"", "compression.json", {"solver.automaton_size=0.25e-3", ys, "solver.plasticity=false",
+                                   "solver.fracture=true", ts}, q ? 20 : 1000}, false},
+    };
+    std::printf("\nskips (1 thread): the skipped work done anyway gives the same bits\n");
+    std::printf("%-46s %12s %12s %8s  %s\n", "skip", "Mas/s skip", "Mas/s all", "speedup", "same bits");
+    bool skipsSame = true;
+    for (const Skip& k : skips) {
+        const long long steps = o.steps > 0 ? o.steps : k.skipped.steps;
+        const Result a = runCase(k.skipped, steps, 1);
+        const Result b = runCase(k.computed, steps, 1, k.fullContacts);
+        const double ma = static_cast<double>(a.automata) * static_cast<double>(a.steps) / a.wall;
+        const double mb = static_cast<double>(b.automata) * static_cast<double>(b.steps) / b.wall;
+        skipsSame &= a.hash == b.hash;
+        std::printf("%-46s %12.3f %12.3f %8.2f  %s\n", k.name, ma / 1e6, mb / 1e6, b.wall / a.wall,
+                    a.hash == b.hash ? "yes" : "NO");
+        std::fflush(stdout);
+    }
+    return allSame && skipsSame ? 0 : 1;
 }
 
 } // namespace mca::bench

@@ -21,11 +21,13 @@
 #include <cstdio>
 #include <limits>
 
+#include <omp.h>
+
 namespace mca {
 
 namespace {
 constexpr double kThird = 1.0 / 3.0;
-constexpr std::size_t kBlock = 1024;       // elements per block of the ordered reductions
+constexpr std::size_t kBlock = 512;        // elements per block of the ordered reductions
 constexpr std::size_t kParallelMin = 4096; // fewer elements: one thread (fork costs more)
 
 inline double wrap(double dx, double period) {
@@ -193,31 +195,46 @@ void Simulation::stageContactSearch() {
     // Each contact (i < j) once: from i, or from j where i is no candidate. Its place in the list
     // is that of the search over all automata: by i, then by the neighbour cell of j (row by row),
     // then by j.
-    found_.clear();
+    // In parallel over contiguous runs of the candidates, one buffer per run, joined in order:
+    // the list is the serial one for any number of threads.
     const double cut2 = cut * cut;
-    for (const std::int32_t k32 : candidates_) {
-        const auto k = static_cast<std::size_t>(k32);
-        const auto [cx, cy] = cellOf(k);
-        for (std::int64_t oy = -1; oy <= 1; ++oy) {
-            for (std::int64_t ox = -1; ox <= 1; ++ox) {
-                const std::int64_t ux = cx + ox, uy = cy + oy;
-                if (ux < 0 || uy < 0 || ux >= nxCells || uy >= nyCells) continue;
-                for (std::int32_t m = cellHead_[static_cast<std::size_t>(uy * nxCells + ux)]; m >= 0;
-                     m = cellNext_[static_cast<std::size_t>(m)]) {
-                    const bool fromI = m > k32;
-                    if (m == k32 || (!fromI && isCandidate(static_cast<std::size_t>(m)))) continue;
-                    const double dx = a.x[m] - a.x[k], dy = a.y[m] - a.y[k];
-                    if (dx * dx + dy * dy > cut2) continue;
-                    if (isLatticeNeighbour(k32, m)) continue;
-                    // Cell offset of j seen from i: 0..8, row by row.
-                    const auto offset = static_cast<std::uint32_t>(fromI ? (oy + 1) * 3 + (ox + 1)
-                                                                        : (1 - oy) * 3 + (1 - ox));
-                    const std::int32_t i = fromI ? k32 : m, j = fromI ? m : k32;
-                    found_.push_back({i, j, offset});
+    auto searchFrom = [&](std::size_t c0, std::size_t c1, std::vector<FoundContact>& out) {
+        for (std::size_t c = c0; c < c1; ++c) {
+            const std::int32_t k32 = candidates_[c];
+            const auto k = static_cast<std::size_t>(k32);
+            const auto [cx, cy] = cellOf(k);
+            for (std::int64_t oy = -1; oy <= 1; ++oy) {
+                for (std::int64_t ox = -1; ox <= 1; ++ox) {
+                    const std::int64_t ux = cx + ox, uy = cy + oy;
+                    if (ux < 0 || uy < 0 || ux >= nxCells || uy >= nyCells) continue;
+                    for (std::int32_t m = cellHead_[static_cast<std::size_t>(uy * nxCells + ux)]; m >= 0;
+                         m = cellNext_[static_cast<std::size_t>(m)]) {
+                        const bool fromI = m > k32;
+                        if (m == k32 || (!fromI && isCandidate(static_cast<std::size_t>(m)))) continue;
+                        const double dx = a.x[m] - a.x[k], dy = a.y[m] - a.y[k];
+                        if (dx * dx + dy * dy > cut2) continue;
+                        if (isLatticeNeighbour(k32, m)) continue;
+                        // Cell offset of j seen from i: 0..8, row by row.
+                        const auto offset = static_cast<std::uint32_t>(fromI ? (oy + 1) * 3 + (ox + 1)
+                                                                            : (1 - oy) * 3 + (1 - ox));
+                        const std::int32_t i = fromI ? k32 : m, j = fromI ? m : k32;
+                        out.push_back({i, j, offset});
+                    }
                 }
             }
         }
+    };
+    const std::size_t nc = candidates_.size();
+    const auto parts = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+    if (foundPart_.size() < parts) foundPart_.resize(parts); // the first search with more threads
+#pragma omp parallel for schedule(static, 1) if (nc >= 1024)
+    for (std::int64_t t = 0; t < static_cast<std::int64_t>(parts); ++t) {
+        auto& out = foundPart_[static_cast<std::size_t>(t)];
+        out.clear();
+        searchFrom(nc * static_cast<std::size_t>(t) / parts, nc * (static_cast<std::size_t>(t) + 1) / parts, out);
     }
+    found_.clear();
+    for (std::size_t t = 0; t < parts; ++t) found_.insert(found_.end(), foundPart_[t].begin(), foundPart_[t].end());
     for (std::size_t k = 0; k < n; ++k) { // leave the grid empty for the next search
         const auto [cx, cy] = cellOf(k);
         cellHead_[static_cast<std::size_t>(cy * nxCells + cx)] = -1;
@@ -928,6 +945,8 @@ void Simulation::initialise2D() {
     conList_.reserve(2 * contactReserve);
     candidates_.reserve(n);
     found_.reserve(contactReserve);
+    foundPart_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+    for (auto& part : foundPart_) part.reserve(contactReserve);
     // Contact candidates: a free side (a body's surface) or a lattice neighbour with one; pairs
     // that break add their automata and neighbours (stagePairForces2D).
     contactCandidate_.assign(n, 0);

@@ -203,6 +203,7 @@ private:
         std::uint32_t offset; // neighbour cell of j seen from i, 0..8
     };
     std::vector<FoundContact> found_;
+    std::vector<std::vector<FoundContact>> foundPart_; // per part of a parallel search
     std::vector<double> xAtBuild_, yAtBuild_;
     double maxMove2_ = 0.0; // largest squared displacement since the last build
     bool contactsBuilt_ = false;

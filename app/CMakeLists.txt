@@ -1,5 +1,5 @@
 # Executables. `mca` (the command-line solver) links only mca_core: it runs without a display.
-add_executable(mca mca_main.cpp Bench.cpp BenchTable1.cpp BenchStability.cpp BenchThroughput.cpp
+add_executable(mca mca_main.cpp RunImage.cpp Bench.cpp BenchTable1.cpp BenchStability.cpp BenchThroughput.cpp
   BenchPeer.cpp)
 target_link_libraries(mca PRIVATE mca_core CLI11::CLI11)
 target_compile_definitions(mca PRIVATE MCA_RESOURCE_DIR="${MCA_RESOURCE_DIR}")

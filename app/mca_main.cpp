@@ -1,12 +1,14 @@
 // mca: the command-line solver (DESIGN.md "Command-line contract").
 //
 //   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
+//           [--image FILE.png [--image-field NAME]]
 //   mca validate SCENE.json [--set KEY=VALUE ...]
 //   mca bench [NAME] [--csv FILE] [--quick] [--out DIR]
 //
 // Exit codes: 0 success, 2 invalid input (the message names the field), 3 the run became unstable
 // (the message says where and when; the files written so far stay valid).
 #include "Bench.hpp"
+#include "RunImage.hpp"
 
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
@@ -94,9 +96,26 @@ std::string joinTimes(const std::vector<double>& t) {
 }
 
 int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, const std::string& out,
-           bool overwrite, const std::vector<double>& profileTimes) {
+           bool overwrite, const std::vector<double>& profileTimes, const std::string& image,
+           const std::string& imageField) {
     if (!profileTimes.empty()) overrides.push_back("output.profile_times=" + joinTimes(profileTimes));
     const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
+    // --image: checked before the run (no long run for a picture that cannot be made), drawn by
+    // mca-studio's offscreen mode after it (RunImage.hpp).
+    mca::cli::ImageCheck imageCheck;
+    if (!image.empty()) {
+        imageCheck = mca::cli::checkImageRequest(image, imageField, overwrite);
+        if (imageCheck.exitCode != 0) {
+            std::fprintf(stderr, "mca: %s\n", imageCheck.message.c_str());
+            return imageCheck.exitCode;
+        }
+    }
+    auto renderImage = [&](int runCode) {
+        if (image.empty()) return runCode;
+        const int rc = mca::cli::renderRunImage(imageCheck, scene, out.empty() ? "" : out + "/scene.json",
+                                                image, imageField, overwrite);
+        return runCode != kExitOk ? runCode : rc;
+    };
     ProgressPrinter printer;
     mca::RunOptions options;
     options.outDir = out;
@@ -113,7 +132,7 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
     if (report.status == mca::RunReport::Status::Unstable) {
         std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), report.message.c_str());
         if (!out.empty()) std::fprintf(stderr, "mca: results up to the stop are in %s\n", out.c_str());
-        return report.exitCode();
+        return renderImage(report.exitCode());
     }
     std::printf("%s: completed %lld steps, %zu automata, %.3g s wall, %.3g automaton-steps/s\n",
                 scenePath.c_str(), static_cast<long long>(s["steps"].get<std::int64_t>()),
@@ -137,7 +156,8 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
     if (s.contains("perforated")) line += s["perforated"].get<bool>() ? ", perforated" : ", not perforated";
     std::printf("%s\n", line.c_str());
     if (!out.empty()) std::printf("  results in %s\n", out.c_str());
-    return kExitOk;
+    std::fflush(stdout);
+    return renderImage(kExitOk);
 }
 
 int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides) {
@@ -162,7 +182,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", "mca 0.1.0");
 
-    std::string scenePath, outDir, csvPath, benchName;
+    std::string scenePath, outDir, csvPath, benchName, image, imageField = "pressure";
     std::vector<std::string> overrides;
     std::vector<double> profileTimes;
     bool overwrite = false, quick = false;
@@ -180,6 +200,8 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->check(CLI::Range(0.0, 1e3));
     run->add_flag("--overwrite", overwrite, "Replace the results of an earlier run in --out");
+    run->add_option("--image", image, "Also write a PNG of the final state (drawn by mca-studio)");
+    run->add_option("--image-field", imageField, "Field the --image is coloured by (default: pressure)");
 
     CLI::App* validate = app.add_subcommand("validate", "Check a scene without running it");
     validate->add_option("scene", scenePath, "Scene file (JSON)")->required();
@@ -215,7 +237,7 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
 
     try {
-        if (*run) return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes);
+        if (*run) return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes, image, imageField);
         if (*validate) return cmdValidate(scenePath, overrides);
         if (*bench) {
             benchOptions.name = benchName;

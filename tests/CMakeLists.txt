@@ -41,10 +41,12 @@ if(MCA_BUILD_GUI)
   target_link_libraries(tst_Gui PRIVATE mca_ui Qt6::Widgets Qt6::Test)
   target_compile_definitions(tst_Gui PRIVATE
     MCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MCA_STUDIO_PATH="$<TARGET_FILE:mca-studio>")
+    MCA_STUDIO_PATH="$<TARGET_FILE:mca-studio>"
+    MCA_CLI_PATH="$<TARGET_FILE:mca>"
+    MCA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   vtk_module_autoinit(TARGETS tst_Gui MODULES ${MCA_VTK_LIBRARIES})
   mca_set_warnings(tst_Gui)
-  add_dependencies(tst_Gui mca-studio)
+  add_dependencies(tst_Gui mca-studio mca)
   add_test(NAME tst_Gui
            COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Gui>)
   # RUN_SERIAL: it measures the event loop's latency while its solver runs; sharing the two cores

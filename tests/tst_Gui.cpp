@@ -15,7 +15,9 @@
 #include "MaterialEditor.hpp"
 #include "OffscreenRenderer.hpp"
 #include "RunController.hpp"
+#include "RunPanel.hpp"
 #include "SceneDocument.hpp"
+#include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
@@ -85,6 +87,11 @@ private slots:
     void closeDuringRunStopsTheSolver();
     void eventLoopStaysResponsiveWhileRunning();
     void offscreenCommandLine();
+    void previewAndDragTheRodAndAPlate();
+    void editSeveralPlates();
+    void unstableRunKeepsItsResults();
+    void compressionAndChainRunInTheWindow();
+    void cliRunWritesAnImage();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -108,6 +115,21 @@ private:
     void typeLongChain() {
         type("chain.automata", "2000");
         type("solver.end_time", "50000"); // us
+    }
+    // Shows the scene-setup preview of the document now, and waits for a frame of it (the camera
+    // is fitted to it then).
+    bool showPreview() {
+        window_->updatePreview();
+        VtkView* view = window_->viewPanel()->view();
+        const long frames = view->framesPainted();
+        view->update();
+        return waitFor([&] { return view->framesPainted() > frames; });
+    }
+    // A left-button drag in the view, in steps, from `from` by `by` (logical pixels).
+    void drag(QWidget* w, QPoint from, QPoint by) {
+        QTest::mousePress(w, Qt::LeftButton, {}, from);
+        for (int k = 1; k <= 4; ++k) QTest::mouseMove(w, from + by * k / 4);
+        QTest::mouseRelease(w, Qt::LeftButton, {}, from + by);
     }
     RunController* run() const { return window_->runController(); }
     const Snapshot& snap() const { return *run()->snapshot(); }
@@ -562,6 +584,284 @@ void tst_Gui::offscreenCommandLine() {
                      "chain.driven_velocity=10000"}, &err), 3);
     QVERIFY2(err.contains("unstable:"), qPrintable(err));
     QVERIFY(QFileInfo::exists(unstable)); // the last state is still pictured
+}
+
+// Scene setup: the view previews the penetration scene's lattice with the bodies' outlines; a
+// left drag on the rod moves it (its stand-off) by the distance dragged, a drag of a plate's
+// bottom edge changes its thickness, each as one undoable edit that the form shows; a drag off the
+// handles pans, and the middle button always pans.
+void tst_Gui::previewAndDragTheRodAndAPlate() {
+    SceneDocument* doc = window_->document();
+    doc->reset(sceneTypeUi("penetration").defaultDocument());
+    QVERIFY(showPreview());
+    const Snapshot* preview = window_->preview();
+    QVERIFY(preview);
+    const SceneDesc& scene = *doc->scene();
+    const double d = scene.solver.automatonSize;
+    QVERIFY2(preview->automata() > 20000, qPrintable(QString::number(preview->automata())));
+    QVERIFY2(window_->previewText().contains("automata"), qPrintable(window_->previewText()));
+    VtkView* view = window_->viewPanel()->view();
+    SceneHandles* handles = window_->viewPanel()->handles();
+    QVERIFY(handles->active());
+    // The outline is where the builder put the rod: its lowest automaton is a radius above the
+    // outline's bottom.
+    float rodLowest = 1e9f;
+    for (std::size_t k = 0; k < preview->automata(); ++k)
+        if (preview->bodyNames[static_cast<std::size_t>(preview->field(Field::Body)[k])] == "rod")
+            rodLowest = std::min(rodLowest, preview->y[k] - preview->radius[k]);
+    QVERIFY2(std::abs(rodLowest - handles->rodOutline().boundingRect().top()) < 0.5 * d,
+             qPrintable(QString("%1 %2").arg(rodLowest).arg(handles->rodOutline().boundingRect().top())));
+
+    const double standoff0 = doc->value("penetration.rod.standoff").get<double>();
+    const int undo0 = doc->undoStack()->count();
+    double perPx = view->worldPerPixel();
+    const QPoint rod = view->toWidget(handles->rodCentre()).toPoint();
+    QCOMPARE(handles->hitTest(view->toWorld(rod), perPx).kind, SceneHandles::Kind::Rod);
+    QSignalSpy cameraMoves(view, &VtkView::cameraMoved);
+    QTest::mousePress(view, Qt::LeftButton, {}, rod);
+    QTest::mouseMove(view, rod + QPoint(0, -20));
+    QVERIFY(handles->isDragging());
+    QTest::mouseMove(view, rod + QPoint(3, -40));
+    QCOMPARE(doc->value("penetration.rod.standoff").get<double>(), standoff0); // not during it
+    QTest::mouseRelease(view, Qt::LeftButton, {}, rod + QPoint(3, -40));
+    QCOMPARE(cameraMoves.count(), 0); // the drag moved the rod, not the camera
+    const double moved = doc->value("penetration.rod.standoff").get<double>();
+    const double expected = standoff0 + 40 * perPx;
+    QVERIFY2(std::abs(moved - expected) <= d,
+             qPrintable(QString("stand-off %1 m, expected %2 m").arg(moved).arg(expected)));
+    QVERIFY(moved > standoff0 + 10 * perPx);
+    QCOMPARE(doc->undoStack()->count(), undo0 + 1); // one drag, one edit
+    QCOMPARE(edit("penetration.rod.standoff")->text(), QString::number(moved * 1e3, 'g', 10));
+    // The preview follows the edit: the rod's automata are built higher.
+    QVERIFY(showPreview());
+    float rodLowestAfter = 1e9f;
+    for (std::size_t k = 0; k < preview->automata(); ++k)
+        if (preview->bodyNames[static_cast<std::size_t>(preview->field(Field::Body)[k])] == "rod")
+            rodLowestAfter = std::min(rodLowestAfter, preview->y[k] - preview->radius[k]);
+    QVERIFY2(std::abs((rodLowestAfter - rodLowest) - (moved - standoff0)) < 0.5 * d,
+             qPrintable(QString("%1 -> %2").arg(rodLowest).arg(rodLowestAfter)));
+
+    window_->action("undo")->trigger();
+    QCOMPARE(doc->value("penetration.rod.standoff").get<double>(), standoff0);
+    QCOMPARE(edit("penetration.rod.standoff")->text(), QString::number(standoff0 * 1e3, 'g', 10));
+
+    // The plate's bottom edge, off the rod's axis: 30 px down thickens the plate by 30 px.
+    QVERIFY(showPreview());
+    perPx = view->worldPerPixel();
+    const double t0 = doc->value("penetration.plates.0.thickness").get<double>();
+    const QPoint bottom = view->toWidget(QPointF(0.03, -t0)).toPoint();
+    QCOMPARE(handles->hitTest(view->toWorld(bottom), perPx).kind, SceneHandles::Kind::PlateThickness);
+    drag(view, bottom, QPoint(0, 30));
+    const double t1 = doc->value("penetration.plates.0.thickness").get<double>();
+    QVERIFY2(std::abs(t1 - (t0 + 30 * perPx)) <= d,
+             qPrintable(QString("thickness %1 m, expected %2 m").arg(t1).arg(t0 + 30 * perPx)));
+    QCOMPARE(edit("penetration.plates.0.thickness")->text(), QString::number(t1 * 1e3, 'g', 10));
+    // Its right edge: 25 px outwards widens it by twice that (it stays centred).
+    QVERIFY(showPreview());
+    perPx = view->worldPerPixel();
+    const double w0 = doc->value("penetration.plates.0.width").get<double>();
+    const QPoint right = view->toWidget(QPointF(0.5 * w0, -0.5 * t1)).toPoint();
+    QCOMPARE(handles->hitTest(view->toWorld(right), perPx).kind, SceneHandles::Kind::PlateWidth);
+    drag(view, right, QPoint(25, 0));
+    const double w1 = doc->value("penetration.plates.0.width").get<double>();
+    QVERIFY2(std::abs(w1 - (w0 + 50 * perPx)) <= d, qPrintable(QString::number(w1)));
+    QCOMPARE(doc->undoStack()->count(), undo0 + 2);
+    window_->action("undo")->trigger();
+    window_->action("undo")->trigger();
+    QCOMPARE(doc->value("penetration.plates.0.thickness").get<double>(), t0);
+    QCOMPARE(doc->value("penetration.plates.0.width").get<double>(), w0);
+
+    // Off the handles a left drag pans; the middle button pans even on the rod.
+    QVERIFY(showPreview());
+    const int undo1 = doc->undoStack()->count();
+    const QPoint empty = view->toWidget(QPointF(0.06, 0.06)).toPoint();
+    QCOMPARE(handles->hitTest(view->toWorld(empty), view->worldPerPixel()).kind, SceneHandles::Kind::None);
+    const QPointF before = view->toWorld(QPointF(10, 10));
+    drag(view, empty, QPoint(30, 10));
+    QVERIFY(cameraMoves.count() > 0);
+    QVERIFY(std::abs(view->toWorld(QPointF(10, 10)).x() - before.x()) > 10 * view->worldPerPixel());
+    const QPoint rodNow = view->toWidget(handles->rodCentre()).toPoint();
+    QTest::mousePress(view, Qt::MiddleButton, {}, rodNow);
+    QTest::mouseMove(view, rodNow + QPoint(0, -30));
+    QTest::mouseRelease(view, Qt::MiddleButton, {}, rodNow + QPoint(0, -30));
+    QCOMPARE(doc->undoStack()->count(), undo1); // no scene edit
+    QCOMPARE(doc->value("penetration.rod.standoff").get<double>(), standoff0);
+
+    // A run shows its own state: no handles then.
+    type("solver.end_time", "0.2");
+    QVERIFY(window_->startRun());
+    QVERIFY(!handles->active());
+    QVERIFY(!window_->preview());
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(waitFor([&] { return ended.count() == 1 || !run()->isActive(); }));
+}
+
+// The penetration form edits every plate: add one, edit its fields (its gap too, which the first
+// plate has not), a bad value is marked on that plate's field, remove one; each an undoable edit.
+void tst_Gui::editSeveralPlates() {
+    SceneDocument* doc = window_->document();
+    doc->reset(sceneTypeUi("penetration").defaultDocument());
+    QVERIFY(edit("penetration.plates.0.thickness"));
+    QVERIFY(!edit("penetration.plates.0.gap"));
+    QVERIFY(!edit("penetration.plates.1.thickness"));
+    auto* remove0 = window_->findChild<QToolButton*>("removeItem:0");
+    QVERIFY(remove0 && !remove0->isEnabled()); // the last plate stays
+    auto* add = window_->findChild<QPushButton*>("addItem");
+    QVERIFY(add && add->isEnabled());
+    QTest::mouseClick(add, Qt::LeftButton);
+    QCOMPARE(doc->value("penetration.plates").size(), std::size_t(2));
+    QVERIFY(doc->isValid());
+    QCOMPARE(doc->scene()->penetration.plates.size(), std::size_t(2));
+    QVERIFY(edit("penetration.plates.1.thickness"));
+    QVERIFY(edit("penetration.plates.1.gap"));
+    QCOMPARE(edit("penetration.plates.1.thickness")->text(), QString("25"));
+
+    type("penetration.plates.1.thickness", "12");
+    type("penetration.plates.1.gap", "3");
+    type("penetration.plates.1.width", "90");
+    auto* material = window_->findChild<QComboBox*>("penetration.plates.1.material");
+    QVERIFY(material);
+    const int alu = material->findText("steel");
+    QVERIFY2(alu >= 0, qPrintable(materialNames(*doc).join(", ")));
+    material->setCurrentIndex(alu);
+    emit material->activated(alu);
+    QVERIFY2(doc->isValid(), qPrintable(doc->errorMessage()));
+    const PlateDesc& second = doc->scene()->penetration.plates[1];
+    QCOMPARE(second.thickness, 0.012);
+    QCOMPARE(second.gap, 0.003);
+    QCOMPARE(second.width, 0.09);
+    QCOMPARE(second.material, std::string("steel"));
+    QCOMPARE(doc->scene()->penetration.plates[0].thickness, 0.025); // the first is untouched
+
+    type("penetration.plates.1.thickness", "0.2"); // under 2 automata
+    auto* err = window_->findChild<QLabel*>("error:penetration.plates.1.thickness");
+    QVERIFY(err && !err->isHidden());
+    QVERIFY2(err->text().contains("penetration.plates.1.thickness = 0.0002"), qPrintable(err->text()));
+    QVERIFY(window_->findChild<QLabel*>("error:penetration.plates.0.thickness")->isHidden());
+    QVERIFY(!window_->action("run")->isEnabled());
+    type("penetration.plates.1.thickness", "12");
+    QVERIFY(window_->action("run")->isEnabled());
+
+    // A third plate, then remove the first: the others move up.
+    QTest::mouseClick(window_->findChild<QPushButton*>("addItem"), Qt::LeftButton);
+    QCOMPARE(doc->value("penetration.plates").size(), std::size_t(3));
+    QCOMPARE(edit("penetration.plates.2.thickness")->text(), QString("12")); // a copy of the last
+    QTest::mouseClick(window_->findChild<QToolButton*>("removeItem:0"), Qt::LeftButton);
+    QCOMPARE(doc->value("penetration.plates").size(), std::size_t(2));
+    QCOMPARE(edit("penetration.plates.0.thickness")->text(), QString("12"));
+    QVERIFY(!edit("penetration.plates.2.thickness"));
+    QVERIFY(!edit("penetration.plates.0.gap"));
+    window_->action("undo")->trigger(); // the first plate is back
+    QCOMPARE(doc->value("penetration.plates").size(), std::size_t(3));
+    QCOMPARE(edit("penetration.plates.0.thickness")->text(), QString("25"));
+    QCOMPARE(edit("penetration.plates.1.gap")->text(), QString("3"));
+    // The scene runs with its plates (the preview builds them all).
+    QVERIFY(showPreview());
+    QCOMPARE(window_->preview()->bodyNames.size(), std::size_t(4)); // three plates and the rod
+}
+
+// A run that becomes unstable ends with its message shown in the window (beside the progress,
+// not only in the status bar) and keeps what it computed up to then: the last snapshot, the series
+// and the plots, which can still be exported; the window goes on working.
+void tst_Gui::unstableRunKeepsItsResults() {
+    type("chain.driven_velocity", "10000"); // overdriven: the chain collapses
+    QVERIFY(window_->document()->isValid());
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    QCOMPARE(run()->state(), RunState::Unstable);
+    const QString message = ended.front().at(1).toString();
+    QVERIFY2(message.contains("unstable"), qPrintable(message));
+    auto* label = window_->findChild<QLabel*>("runMessage");
+    QVERIFY(label && label->isVisible());
+    QVERIFY2(window_->runPanel()->message().contains(message), qPrintable(window_->runPanel()->message()));
+    QVERIFY(label->styleSheet().contains("#d33"));
+    QVERIFY(run()->snapshot());
+    QCOMPARE(snap().state, RunState::Unstable);
+    QVERIFY(snap().step > 0 && snap().time < snap().endTime);
+    QVERIFY(snap().automata() == 100);
+    QVERIFY(run()->history().rowCount() > 1);
+    QVERIFY(window_->livePlot()->points(1, 0).size() > 1); // energies against time
+    QVERIFY(window_->viewPanel()->layer().automata() == 100);
+    QString error;
+    QVERIFY2(window_->exportSeriesCsv(dir_.filePath("unstable.csv"), &error), qPrintable(error));
+    QCOMPARE(readCsv(dir_.filePath("unstable.csv")).size(), static_cast<qsizetype>(run()->history().rowCount() + 1));
+    QVERIFY2(window_->exportImage(dir_.filePath("unstable.png"), QSize(400, 200), &error), qPrintable(error));
+    QVERIFY(window_->action("run")->isEnabled() && window_->action("reset")->isEnabled());
+
+    // A calm run after it: the message goes, the run finishes.
+    type("chain.driven_velocity", "100");
+    type("solver.end_time", "5");
+    QVERIFY(window_->startRun());
+    QVERIFY(!label->isVisible());
+    QVERIFY(waitFor([&] { return ended.count() == 2; }));
+    QCOMPARE(run()->state(), RunState::Finished);
+}
+
+// The compression specimen and the chain run in the window to their end: snapshots arrive, the
+// view draws every automaton, the plots fill.
+void tst_Gui::compressionAndChainRunInTheWindow() {
+    for (const QString type : {"compression", "chain"}) {
+        window_->document()->reset(sceneTypeUi(type).defaultDocument());
+        window_->document()->setValue("solver.end_time", 2e-6);
+        QVERIFY(window_->document()->isValid());
+        QSignalSpy snapshots(run(), &RunController::snapshotTaken);
+        QSignalSpy ended(run(), &RunController::runEnded);
+        QVERIFY(window_->startRun());
+        QVERIFY(waitFor([&] { return ended.count() == 1; }, 120000));
+        QCOMPARE(run()->state(), RunState::Finished);
+        QVERIFY2(snapshots.count() >= 1, qPrintable(type));
+        QVERIFY(run()->snapshotsTaken() >= 1);
+        const Snapshot& s = snap();
+        QVERIFY(std::abs(s.time - 2e-6) < 2 * s.dt);
+        QVERIFY2(s.automata() > (type == "compression" ? 500u : 50u), qPrintable(QString::number(s.automata())));
+        QCOMPARE(window_->viewPanel()->layer().automata(), s.automata());
+        QVERIFY(window_->livePlot()->points(0, 0).size() > 1); // stress against deformation
+        QVERIFY(run()->history().rowCount() > 1);
+        QVERIFY(window_->resetRun());
+    }
+}
+
+// `mca run --image FILE.png` writes the picture of the final state through mca-studio's offscreen
+// mode; without mca-studio beside it (MCA_STUDIO pointing nowhere: a build without the GUI) it
+// refuses before running, with its message and exit code 2; an existing picture is not replaced
+// without --overwrite.
+void tst_Gui::cliRunWritesAnImage() {
+    const QString scene = MCA_SOURCE_DIR "/resources/scenes/chain-linear.json";
+    auto mca = [&](const QStringList& args, QString* err, const QString& studio = {}) {
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        if (!studio.isEmpty()) env.insert("MCA_STUDIO", studio);
+        p.setProcessEnvironment(env);
+        p.start(MCA_CLI_PATH, args);
+        if (!p.waitForFinished(120000)) return -1;
+        *err = QString::fromUtf8(p.readAllStandardError());
+        return p.exitCode();
+    };
+    const QString png = dir_.filePath("run.png"), out = dir_.filePath("run-out");
+    const QStringList args = {"run", scene, "--set", "solver.end_time=6e-6", "--out", out,
+                              "--image", png, "--image-field", "velocity_x"};
+    QString err;
+    QCOMPARE(mca(args, &err), 0);
+    QVERIFY2(err.contains("rendering") && err.contains("wrote"), qPrintable(err));
+    QImage image(png);
+    QCOMPARE(image.size(), QSize(1280, 720));
+    QSet<QRgb> colours;
+    for (int y = 0; y < image.height(); y += 4)
+        for (int x = 0; x < image.width(); x += 4) colours.insert(image.pixel(x, y));
+    QVERIFY2(colours.size() > 20, qPrintable(QString::number(colours.size())));
+    QVERIFY(QFileInfo::exists(out + "/summary.json"));
+
+    // Refused before the run: no files, exit 2.
+    const QString out2 = dir_.filePath("run-out-2");
+    QCOMPARE(mca({"run", scene, "--out", out2, "--image", dir_.filePath("b.png")}, &err,
+                 dir_.filePath("no-such-mca-studio")), 2);
+    QVERIFY2(err.contains("needs mca-studio") && err.contains("no-such-mca-studio"), qPrintable(err));
+    QVERIFY(!QFileInfo::exists(out2 + "/summary.json"));
+    QCOMPARE(mca({"run", scene, "--image", png}, &err), 2); // exists
+    QVERIFY2(err.contains("already exists"), qPrintable(err));
+    QCOMPARE(mca({"run", scene, "--image", dir_.filePath("c.png"), "--image-field", "heat"}, &err), 2);
+    QVERIFY2(err.contains("unknown field"), qPrintable(err));
 }
 
 int main(int argc, char** argv) {

@@ -133,6 +133,7 @@ struct AutomataLayer::Impl {
     double minRadius = 0.0; // m, smallest disc of the snapshot
     QColor backgroundColour{26, 28, 34};
     QString timeText;
+    QString caption;
 
     vtkLookupTable* lut() { return isCategorical ? categorical.Get() : continuous.Get(); }
     const vtkLookupTable* lut() const { return isCategorical ? categorical.Get() : continuous.Get(); }
@@ -313,6 +314,7 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
     d.poly->Modified();
     d.timeText = QString("t = %1   step %2").arg(formatTime(s.time)).arg(s.step);
     if (!s.isAvailable(f)) d.timeText += QString("   (%1: not in this scene)").arg(info.label);
+    if (!d.caption.isEmpty()) d.timeText = d.caption;
     d.timeLabel->SetInput(d.timeText.toUtf8().constData());
 }
 
@@ -323,6 +325,12 @@ QString AutomataLayer::barTitle() const {
 }
 
 QString AutomataLayer::timeText() const { return d_->timeText; }
+
+void AutomataLayer::setCaption(const QString& caption) {
+    d_->caption = caption;
+    if (!caption.isEmpty()) d_->timeText = caption;
+    d_->timeLabel->SetInput(d_->timeText.toUtf8().constData());
+}
 
 void AutomataLayer::fitCamera(int w, int h) {
     Impl& d = *d_;

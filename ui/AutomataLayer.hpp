@@ -72,6 +72,8 @@ public:
     QString barTitle() const;
     // The time label's text.
     QString timeText() const;
+    // Text shown instead of the time and step ("" shows them again), e.g. "Scene preview: ...".
+    void setCaption(const QString& caption);
     void setBackground(const QColor& c);
     QColor background() const;
 

@@ -27,6 +27,7 @@ add_library(mca_ui STATIC
   RunController.cpp
   RunPanel.cpp
   ViewPanel.cpp
+  SceneHandles.cpp
   LivePlot.cpp
   CsvExport.cpp
   MainWindow.cpp

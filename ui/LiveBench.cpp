@@ -12,10 +12,16 @@
 #include "mca/SolverRunner.hpp"
 
 #include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QSet>
 #include <QThread>
 
 #include <algorithm>
+#include <map>
 #include <numeric>
+
+#include <unistd.h>
 
 namespace mca::ui {
 
@@ -58,6 +64,43 @@ double EventLoopProbe::percentileMs(double p) const {
 
 namespace {
 
+// CPU seconds (user + system) of each thread of this process, by thread id (Linux /proc).
+std::map<int, double> threadCpuSeconds() {
+    std::map<int, double> cpu;
+    const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
+    for (const QString& tid : QDir("/proc/self/task").entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+        QFile f("/proc/self/task/" + tid + "/stat");
+        if (!f.open(QIODevice::ReadOnly)) continue;
+        const QByteArray line = f.readAll();
+        // Fields after the ")" that closes the thread's name: state is field 3, utime 14, stime 15.
+        const QList<QByteArray> rest = line.mid(line.lastIndexOf(')') + 2).split(' ');
+        if (rest.size() > 12) cpu[tid.toInt()] = (rest[11].toDouble() + rest[12].toDouble()) / tick;
+    }
+    return cpu;
+}
+
+// The CPU time a phase used: the solver's (the threads born during the phase: the solver thread
+// and its OpenMP workers) and every other thread's (the GUI thread, llvmpipe's rasterisers, Qt's),
+// s. Threads that ended during the phase are not counted.
+struct CpuSplit {
+    double solver = 0.0, others = 0.0;
+};
+CpuSplit cpuSince(const std::map<int, double>& before) {
+    CpuSplit split;
+    for (const auto& [tid, cpu] : threadCpuSeconds()) {
+        const auto it = before.find(tid);
+        if (it == before.end()) split.solver += cpu;
+        else split.others += cpu - it->second;
+    }
+    return split;
+}
+
+QString loadAverage() {
+    QFile f("/proc/loadavg");
+    if (!f.open(QIODevice::ReadOnly)) return "?";
+    return QString::fromLatin1(f.readAll()).section(' ', 0, 2);
+}
+
 void spin(double seconds) {
     QElapsedTimer t;
     t.start();
@@ -92,26 +135,42 @@ int runLiveBench(const QString& scenePath, double seconds, QTextStream& out) {
     const SceneDesc scene = parseScene(doc.dump(), "bench-live");
 
     // Phase 1: the solver with a 30 Hz reader and nothing else.
-    double aloneRate = 0.0;
+    // Besides the wall-clock throughput, the solver thread's CPU time is read (Linux /proc): the
+    // automaton-steps per CPU second of the solver thread show what the live view costs the solver
+    // itself (publishing the snapshots, caches), apart from the cores that other programs take on
+    // a busy machine; the solver's share of a core and the CPU the rest of the program used (the
+    // GUI thread, llvmpipe, Qt) show the competition for the cores.
+    double aloneRate = 0.0, aloneEfficiency = 0.0, aloneShare = 0.0;
+    const QString loadBefore = loadAverage();
     {
-        SolverRunner runner(scene);
+        const auto cpu0 = threadCpuSeconds();
         QElapsedTimer t;
         t.start();
+        SolverRunner runner(scene);
         while (t.elapsed() < seconds * 1000.0) {
             runner.takeNewest();
             QThread::msleep(33);
         }
         runner.takeNewest();
-        aloneRate = runner.snapshot().automatonStepsPerSecond;
+        const CpuSplit cpu = cpuSince(cpu0);
+        const Snapshot& s = runner.snapshot();
+        aloneRate = s.automatonStepsPerSecond;
+        aloneEfficiency = cpu.solver > 0 ? static_cast<double>(s.automata()) * s.step / cpu.solver : 0.0;
+        aloneShare = cpu.solver / (t.elapsed() * 1e-3);
     }
 
     // Phases 2 and 3: the main window with the live view and plots, the solver at normal
-    // priority, then at the window's own (lower) priority.
+    // priority, then at a lower one (nice 5, the window's default).
     out << "bench-live: " << QString::fromStdString(scene.name) << ", " << seconds
-        << " s per phase, " << QThread::idealThreadCount() << " cores\n";
+        << " s per phase, " << QThread::idealThreadCount() << " cores, load average " << loadBefore
+        << ", llvmpipe threads " << qEnvironmentVariable("LP_NUM_THREADS", "(default)") << "\n";
     out << QString("%1 %2\n").arg("solver alone (30 Hz reader), automaton-steps/s:", -50)
                .arg(aloneRate, 0, 'g', 4);
-    for (const int nice : {0, MainWindow::kSolverNiceness}) {
+    out << QString("  %1 %2 (%3 cores)\n")
+               .arg("per solver CPU second (its threads):", -48).arg(aloneEfficiency, 0, 'g', 4)
+               .arg(aloneShare, 0, 'f', 2);
+    constexpr int kLowerPriority = 5; // the window's default (kSolverNiceness), last
+    for (const int nice : {0, kLowerPriority}) {
         MainWindow window;
         window.setSolverNiceness(nice);
         window.setAsker([](auto&&...) { return QMessageBox::Discard; });
@@ -123,12 +182,19 @@ int runLiveBench(const QString& scenePath, double seconds, QTextStream& out) {
         QObject::connect(window.viewPanel()->view(), &VtkView::framePainted,
                          [&frames](double s) { frames.push_back(s * 1e3); });
         EventLoopProbe probe;
+        const auto cpu0 = threadCpuSeconds();
+        QElapsedTimer wall;
+        wall.start();
         window.startRun();
         probe.start();
         spin(seconds);
         probe.stop();
+        const CpuSplit cpu = cpuSince(cpu0);
+        const double wallSeconds = wall.elapsed() * 1e-3;
         const Snapshot* s = window.runController()->snapshot();
         const double liveRate = s ? s->automatonStepsPerSecond : 0.0;
+        const double efficiency =
+            s && cpu.solver > 0 ? static_cast<double>(s->automata()) * s->step / cpu.solver : 0.0;
         const std::size_t automata = s ? s->automata() : 0;
         window.runController()->stop();
         spin(0.2);
@@ -137,10 +203,25 @@ int runLiveBench(const QString& scenePath, double seconds, QTextStream& out) {
                                                       static_cast<double>(frames.size());
         const double frameMax = frames.empty() ? 0.0 : *std::max_element(frames.begin(), frames.end());
         VtkView* view = window.viewPanel()->view();
-        out << QString("live view, solver nice %1: %2 automata, view %3x%4 px, OpenGL %5\n")
+        out << QString("live view, solver nice %1%6: %2 automata, view %3x%4 px, OpenGL %5\n")
                    .arg(nice).arg(automata).arg(view->width()).arg(view->height())
-                   .arg(view->glRenderer());
-        out << QString("  %1 %2\n").arg("solver automaton-steps/s:", -48).arg(liveRate, 0, 'g', 4);
+                   .arg(view->glRenderer())
+                   .arg(nice == MainWindow::kSolverNiceness ? " (the window's default)" : "");
+        out << QString("  %1 %2 (%3 %4 than alone)\n").arg("solver automaton-steps/s:", -48)
+                   .arg(liveRate, 0, 'g', 4)
+                   .arg(std::abs(100.0 * (1.0 - liveRate / aloneRate)), 0, 'f', 1)
+                   .arg(liveRate <= aloneRate ? "% fewer" : "% more");
+        out << QString("  %1 %2 (%3 %4 than alone; %5 cores)\n")
+                   .arg("per solver CPU second (its threads):", -48).arg(efficiency, 0, 'g', 4)
+                   .arg(std::abs(100.0 * (1.0 - efficiency / aloneEfficiency)), 0, 'f', 1)
+                   .arg(efficiency <= aloneEfficiency ? "% fewer" : "% more")
+                   .arg(cpu.solver / wallSeconds, 0, 'f', 2);
+        out << QString("  %1 %2 cores\n").arg("GUI, rendering and Qt threads' CPU:", -48)
+                   .arg(cpu.others / wallSeconds, 0, 'f', 2);
+        out << QString("  %1 %2 per second (interval now %3 ms)\n")
+                   .arg("snapshots published:", -48)
+                   .arg(s ? static_cast<double>(s->serial) / wallSeconds : 0.0, 0, 'f', 1)
+                   .arg(window.runController()->publishInterval() * 1e3, 0, 'f', 0);
         out << QString("  %1 %2 (%3 per second)\n").arg("frames drawn:", -48).arg(frames.size())
                    .arg(static_cast<double>(frames.size()) / seconds, 0, 'f', 1);
         out << QString("  %1 %2 / %3\n").arg("frame time (render + blit), ms, mean / max:", -48)
@@ -149,7 +230,7 @@ int runLiveBench(const QString& scenePath, double seconds, QTextStream& out) {
                    .arg("event-loop latency, ms, mean / p99 / max:", -48)
                    .arg(probe.meanMs(), 0, 'f', 2).arg(probe.percentileMs(99), 0, 'f', 2)
                    .arg(probe.maxMs(), 0, 'f', 2).arg(probe.samples());
-        if (nice == MainWindow::kSolverNiceness) {
+        if (nice == kLowerPriority) {
             // The render alone, the solver stopped: one frame after another (what a frame costs
             // without a solver competing for the cores).
             frames.clear();

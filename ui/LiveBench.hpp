@@ -1,12 +1,15 @@
 // LiveBench: `mca-studio --bench-live`, the live view's cost measured (DESIGN.md "Benchmarks":
 // speed is measured here, never asserted by wall time in a test).
 //
-// Two phases of the same scene, each for a fixed wall time: the solver in its runner with a
+// Three phases of the same scene, each for a fixed wall time: the solver in its runner with a
 // reader that only takes snapshots at 30 Hz (no view), then the main window running it with the
-// live view and plots. It reports solver throughput (automaton-steps per second) in both, the
-// frame time of the live view (paintGL: VTK's render and the blit), the frames drawn, and the GUI
-// event loop's latency while the solver runs (how late a 10 ms timer fires: the delay a click or
-// a key waits for).
+// live view and plots, the solver at the window's default priority and at a lower one (nice 5).
+// It reports solver throughput (automaton-steps per second) in each, the automaton-steps per CPU
+// second of the solver's threads and the cores they had (from /proc: what the view costs the
+// solver itself, apart from the cores that other programs take), the CPU of the rest of the
+// program, the snapshots published per second, the frame time of the live view (paintGL: VTK's
+// render and the blit), the frames drawn, and the GUI event loop's latency while the solver runs
+// (how late a 10 ms timer fires: the delay a click or a key waits for).
 #pragma once
 
 #include <QElapsedTimer>

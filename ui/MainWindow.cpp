@@ -10,8 +10,10 @@
 #include "RunController.hpp"
 #include "RunPanel.hpp"
 #include "SceneDocument.hpp"
+#include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
 #include "ViewPanel.hpp"
+#include "VtkView.hpp"
 
 #include <QAction>
 #include <QApplication>
@@ -20,6 +22,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QInputDialog>
+#include <QLocale>
 #include <QMenuBar>
 #include <QScrollArea>
 #include <QSettings>
@@ -28,11 +31,36 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "mca/SceneBuilder.hpp"
+#include "mca/Simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
 namespace mca::ui {
 
 namespace {
 constexpr int kMaxRecentFiles = 8;
 const char* const kSceneFilter = "Scene files (*.json);;All files (*)";
+
+// About how many automata the scene builds: a 2D body of area A holds A / (d^2 sqrt(3) / 2) discs
+// of the hexagonal lattice.
+double estimateAutomata(const SceneDesc& s) {
+    const double d = s.solver.automatonSize;
+    const double perArea = 1.0 / (d * d * std::sqrt(3.0) / 2.0);
+    switch (s.type) {
+    case SceneType::Chain: return s.chain.automata;
+    case SceneType::Compression: return s.compression.width * s.compression.height * perArea;
+    case SceneType::Penetration: {
+        double area = s.penetration.rod.width * s.penetration.rod.length;
+        for (const PlateDesc& p : s.penetration.plates) area += p.width * p.thickness;
+        return area * perArea;
+    }
+    }
+    return 0.0;
+}
+
+QString groupedNumber(double v) { return QLocale::c().toString(static_cast<qlonglong>(std::llround(v))).replace(',', ' '); }
 } // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -57,6 +85,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
     connect(doc_, &SceneDocument::filePathChanged, this, &MainWindow::updateTitle);
     connect(run_, &RunController::snapshotTaken, this, &MainWindow::onSnapshot);
+    // The solver publishes about as often as the view draws: the view paces itself to a frame
+    // every 2 T or more after a frame of T (ViewPanel), so on software OpenGL with a large scene
+    // it shows a few frames a second, and a 30 Hz cadence would have the solver thread fill
+    // snapshots that no frame shows (about 2 % of its time for 50000 automata).
+    connect(view_->view(), &VtkView::framePainted, this, [this](double seconds) {
+        if (!run_->isActive()) return;
+        const double want = std::clamp(2.0 * seconds, 1.0 / 30.0, kMaxPublishInterval);
+        const double now = run_->publishInterval();
+        if (want > 1.25 * now || want < 0.8 * now) run_->setPublishInterval(want);
+    });
     connect(run_, &RunController::stateChanged, this, [this](RunState st) {
         updateActions();
         if (st == RunState::Running) statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
@@ -64,6 +102,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     });
     connect(run_, &RunController::runEnded, this, &MainWindow::onRunEnded);
     connect(view_, &ViewPanel::fieldChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
+
+    preview_ = std::make_unique<Snapshot>();
+    previewTimer_.setSingleShot(true);
+    previewTimer_.setInterval(60); // a burst of edits (typing, undo) builds once
+    connect(&previewTimer_, &QTimer::timeout, this, &MainWindow::updatePreview);
+    connect(doc_, &SceneDocument::changed, this, &MainWindow::schedulePreview);
+    connect(view_->handles(), &SceneHandles::editRequested, this,
+            [this](const QString& path, double value, const QString& what) {
+                doc_->setValue(path, Json(value), what);
+            });
+    schedulePreview();
 
     plot_->setPlots(doc_->typeUi().plots);
     readSettings();
@@ -73,6 +122,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+    previewTimer_.stop();
     view_->clear();  // the view must not keep the run's snapshot...
     run_->discard(); // ...when the solver thread is stopped and joined here
 }
@@ -183,6 +233,10 @@ bool MainWindow::startRun() {
     }
     if (run_->isActive() || !okToDiscardResults(tr("Start a new run")))
         return false;
+    previewTimer_.stop();
+    previewShown_ = false;
+    view_->handles()->setScene(nullptr);
+    view_->setCaption(QString());
     view_->clear();
     plot_->setPlots(doc_->typeUi().plots);
     runPanel_->clearProgress();
@@ -207,7 +261,57 @@ bool MainWindow::resetRun() {
     plot_->clear();
     updateActions();
     statusBar()->showMessage(tr("Run discarded"));
+    updatePreview(); // back to setting up the scene
     return true;
+}
+
+void MainWindow::schedulePreview() {
+    if (!run_->hasRun()) previewTimer_.start();
+}
+
+void MainWindow::updatePreview() {
+    previewTimer_.stop();
+    if (run_->hasRun()) return; // the view shows the run
+    const SceneDesc* scene = doc_->scene();
+    previewShown_ = false;
+    if (!scene) {
+        previewText_ = tr("Scene preview: fix the scene first");
+        view_->handles()->setScene(nullptr);
+        view_->clear();
+        view_->setCaption(previewText_);
+        return;
+    }
+    const double estimate = estimateAutomata(*scene);
+    if (estimate > kMaxPreviewAutomata) {
+        previewText_ = tr("Scene preview: about %1 automata, too many to preview")
+                           .arg(groupedNumber(estimate));
+    } else {
+        try {
+            const auto sim = buildSimulation(*scene);
+            fillSnapshot(*sim, *preview_, FieldMask::all());
+            preview_->endTime = scene->solver.endTime;
+            preview_->state = RunState::Starting;
+            const double steps = std::ceil(scene->solver.endTime / sim->dt());
+            const double work = steps * static_cast<double>(sim->automata.size());
+            const double rate = QSettings().value("run/automatonStepsPerSecond", 0.0).toDouble();
+            previewText_ = tr("Scene preview: %1 automata, dt = %2, about %3 steps (%4 "
+                              "automaton-steps%5)")
+                               .arg(groupedNumber(static_cast<double>(sim->automata.size())),
+                                    formatTime(sim->dt()), groupedNumber(steps),
+                                    QString::number(work, 'g', 3),
+                                    rate > 0 ? tr(", about %1 at the last run's speed")
+                                                   .arg(formatDuration(work / rate))
+                                             : QString());
+            previewShown_ = true;
+        } catch (const std::exception& e) { // a valid scene the lattice cannot hold
+            previewText_ = tr("Scene preview: %1").arg(QString::fromStdString(e.what()));
+        }
+    }
+    view_->setCaption(previewText_);
+    if (previewShown_) view_->showSnapshot(preview_.get());
+    else view_->clear();
+    view_->handles()->setScene(scene);
+    view_->view()->update();
 }
 
 void MainWindow::onSnapshot() {
@@ -228,8 +332,13 @@ void MainWindow::onRunEnded(RunState state, const QString& message) {
     default: break;
     }
     if (!message.isEmpty()) text += ": " + message;
+    if (const Snapshot* s = run_->snapshot(); s && s->automatonStepsPerSecond > 0)
+        QSettings().setValue("run/automatonStepsPerSecond", s->automatonStepsPerSecond);
     statusBar()->showMessage(text);
     runPanel_->setToolTip(text);
+    // An instability or a failure stays in view (the status bar's message is soon replaced); the
+    // results so far stay too: the last snapshot, the plots and the series, to inspect and export.
+    if (state == RunState::Unstable || state == RunState::Failed) runPanel_->setMessage(text, true);
     updateActions();
 }
 

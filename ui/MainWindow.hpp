@@ -5,6 +5,9 @@
 // left; the live plot in a dock at the bottom; the run controls and progress in a tool bar.
 // Layout, geometry, the colouring field and the recent files persist in QSettings.
 //
+// Before a run (and after Reset) the view previews the scene with its drag handles; a finished
+// drag is one undoable edit of the document, as a typed value is.
+//
 // Data flow: edits go into the SceneDocument (undoable); Run hands its validated SceneDesc to the
 // RunController, whose 30 Hz tick brings the newest snapshot; each new snapshot is shown once
 // (view, progress, plot). Nothing here waits for the solver.
@@ -21,6 +24,7 @@
 #include <QMainWindow>
 #include <QMessageBox>
 #include <QSize>
+#include <QTimer>
 
 #include <functional>
 #include <memory>
@@ -62,9 +66,23 @@ public:
 
     bool hasUnsavedResults() const;
 
+    // Scene-setup mode (no run): the view previews the scene's lattice, built on the GUI thread
+    // shortly after each edit (scenes estimated above kMaxPreviewAutomata show only the outlines),
+    // with the drag handles over it. The preview snapshot, or null; its caption's text.
+    static constexpr double kMaxPreviewAutomata = 300000;
+    const Snapshot* preview() const { return previewShown_ ? preview_.get() : nullptr; }
+    QString previewText() const { return previewText_; }
+    // Builds the preview now (the window otherwise does it on a short timer after an edit).
+    void updatePreview();
+
     // The solver thread's nice value for the runs this window starts (SolverRunner's
-    // RunnerOptions::niceness): by default it yields the CPU to the GUI on few cores.
+    // RunnerOptions::niceness): by default it yields the CPU to the GUI on few cores. Measured on
+    // 2 busy cores (docs/studio.md, "The live view's cost"): at nice 0 the solver loses less to the
+    // view when a core is free (median 7 % against 34 %), but under a load of 5 or more the event
+    // loop starves (timers 150 ms late on average against 23 ms at nice 5).
     static constexpr int kSolverNiceness = 5;
+    // The longest interval between the solver's snapshots while the view is slow to draw, s.
+    static constexpr double kMaxPublishInterval = 0.25;
     void setSolverNiceness(int nice) { solverNiceness_ = nice; }
 
     SceneDocument* document() const { return doc_; }
@@ -92,6 +110,7 @@ private:
     void buildActions();
     void buildMenus();
     void buildDocks();
+    void schedulePreview();
     void onSnapshot();
     void onRunEnded(RunState state, const QString& message);
     void updateActions();
@@ -126,6 +145,10 @@ private:
     int solverNiceness_ = kSolverNiceness;
     bool resultsSaved_ = true; // the current run's series has been exported after it ended
     QString exportSize_ = "1920x1080";
+    std::unique_ptr<Snapshot> preview_;
+    bool previewShown_ = false;
+    QString previewText_;
+    QTimer previewTimer_;
 };
 
 } // namespace mca::ui

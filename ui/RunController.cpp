@@ -14,6 +14,7 @@ void RunController::start(const SceneDesc& scene, const RunnerOptions& options) 
     discard();
     scene_ = scene;
     state_ = RunState::Starting;
+    publishInterval_ = options.publishInterval;
     runner_ = std::make_unique<SolverRunner>(scene, options);
     timer_.start();
     emit stateChanged(state_);
@@ -61,6 +62,10 @@ void RunController::stop() {
 }
 void RunController::setFieldMask(FieldMask mask) {
     if (runner_) runner_->setFieldMask(mask);
+}
+void RunController::setPublishInterval(double seconds) {
+    publishInterval_ = seconds;
+    if (runner_) runner_->setPublishCadence(0, seconds);
 }
 void RunController::setPollInterval(int ms) { timer_.setInterval(std::max(1, ms)); }
 

@@ -50,6 +50,11 @@ public:
     void step();
     void stop();
     void setFieldMask(FieldMask mask);
+    // The solver's wall-time publishing interval for the current run, s (SolverRunner's cadence).
+    // The window matches it to what the view can draw: a snapshot no frame shows is work wasted
+    // on the solver thread.
+    void setPublishInterval(double seconds);
+    double publishInterval() const { return publishInterval_; }
     void setPollInterval(int milliseconds);
     int pollInterval() const { return timer_.interval(); }
 
@@ -68,6 +73,7 @@ private:
     SeriesHistory history_;
     RunState state_ = RunState::Starting;
     long taken_ = 0;
+    double publishInterval_ = 1.0 / 30.0;
     QTimer timer_;
 };
 

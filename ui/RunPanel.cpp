@@ -47,8 +47,25 @@ RunPanel::RunPanel(const QList<QAction*>& actions, QWidget* parent) : QWidget(pa
     eta_ = new QLabel(this);
     eta_->setObjectName("eta");
     for (QLabel* l : {state_, rate_, eta_}) row->addWidget(l);
+    message_ = new QLabel(this);
+    message_->setObjectName("runMessage");
+    message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    message_->setMaximumWidth(520);
+    row->addWidget(message_);
     clearProgress();
 }
+
+void RunPanel::setMessage(const QString& text, bool problem) {
+    // Long messages are elided in the bar; the whole text is the tooltip.
+    const QString shown = message_->fontMetrics().elidedText(text, Qt::ElideRight, 510);
+    message_->setText(shown);
+    message_->setToolTip(text);
+    message_->setProperty("fullText", text);
+    message_->setStyleSheet(problem ? "color: #d33; font-weight: bold;" : "");
+    message_->setVisible(!text.isEmpty());
+}
+
+QString RunPanel::message() const { return message_->property("fullText").toString(); }
 
 void RunPanel::clearProgress() {
     bar_->setValue(0);
@@ -56,6 +73,7 @@ void RunPanel::clearProgress() {
     state_->setText(tr("idle"));
     rate_->clear();
     eta_->clear();
+    if (message_) setMessage(QString(), false);
 }
 
 QString RunPanel::stateText() const { return state_->text(); }

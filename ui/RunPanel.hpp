@@ -2,7 +2,10 @@
 // of simulated time against the end time, the state, steps per second, automaton-steps per second
 // and the estimated time left (from the simulated time advanced per wall second so far).
 //
-// Object names: "progress" (the bar), "runState", "rate", "eta"; the buttons take their actions'
+// A run that ended badly (unstable, failed) leaves its message in a red label beside the progress
+// until the next run or Reset (setMessage).
+//
+// Object names: "progress" (the bar), "runState", "rate", "eta", "runMessage"; the buttons take their actions'
 // object names with a "button:" prefix.
 #pragma once
 
@@ -25,12 +28,16 @@ public:
     void showProgress(const Snapshot& s);
     void clearProgress();
     QString stateText() const;
+    // The run's message ("" hides it); `problem` shows it in red.
+    void setMessage(const QString& text, bool problem);
+    QString message() const;
 
 private:
     QProgressBar* bar_ = nullptr;
     QLabel* state_ = nullptr;
     QLabel* rate_ = nullptr;
     QLabel* eta_ = nullptr;
+    QLabel* message_ = nullptr;
 };
 
 // "1 h 02 min", "3 min 05 s", "12 s", "?" for an unknown duration, s.

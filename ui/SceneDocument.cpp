@@ -169,6 +169,28 @@ void SceneDocument::setValue(const QString& path, const Json& v, const QString& 
                                    what.isEmpty() ? tr("Edit %1").arg(path) : what));
 }
 
+bool SceneDocument::addListItem() {
+    const ListSpec& list = typeUi().list;
+    const int n = typeUi().listCount(doc_);
+    if (list.arrayPath.isEmpty() || n < 1 || n >= list.maxItems) return false;
+    Json items = value(list.arrayPath);
+    Json item = items.back();
+    item["gap"] = list.newItemGap;
+    items.push_back(item);
+    setValue(list.arrayPath, items, tr("Add %1").arg(list.itemTitle.arg(n + 1).toLower()));
+    return true;
+}
+
+bool SceneDocument::removeListItem(int index) {
+    const ListSpec& list = typeUi().list;
+    const int n = typeUi().listCount(doc_);
+    if (list.arrayPath.isEmpty() || index < 0 || index >= n || n <= list.minItems) return false;
+    Json items = value(list.arrayPath);
+    items.erase(items.begin() + index);
+    setValue(list.arrayPath, items, tr("Remove %1").arg(list.itemTitle.arg(index + 1).toLower()));
+    return true;
+}
+
 void SceneDocument::applyValue(const QString& path, const Json& v) {
     assign(doc_, path, v);
     revalidate();
@@ -202,6 +224,15 @@ QString SceneDocument::fieldError(const QString& path) const {
     // may refer to) taken from this document.
     Json probe = typeUi().defaultDocument();
     if (const Json* m = find(doc_, "materials")) probe["materials"] = *m;
+    // A field of a list item beyond the default's items (the third plate): the probe gets as many
+    // items, copies of its first, so that the field has a place.
+    const ListSpec& list = typeUi().list;
+    if (!list.arrayPath.isEmpty() && path.startsWith(list.arrayPath + ".")) {
+        const Json* mine = find(doc_, list.arrayPath);
+        Json* theirs = const_cast<Json*>(find(probe, list.arrayPath));
+        if (mine && theirs && mine->is_array() && theirs->is_array() && !theirs->empty())
+            while (theirs->size() < mine->size()) theirs->push_back(theirs->front());
+    }
     assign(probe, path, value(path));
     QString message;
     try {

@@ -56,6 +56,11 @@ public:
     Json effectiveValue(const QString& path) const;
     // Sets a field (null removes it) as one undoable edit; nothing happens if it is unchanged.
     void setValue(const QString& path, const Json& value, const QString& what = {});
+    // The scene type's list (the plates): appends a copy of the last item (`gap` set to the
+    // list's newItemGap) or removes item `index`, each as one undoable edit. Refused (false) past
+    // the list's bounds.
+    bool addListItem();
+    bool removeListItem(int index);
     // Applies without an undo entry (used by the undo commands themselves).
     void applyValue(const QString& path, const Json& value);
 

@@ -6,7 +6,10 @@
 #include <QComboBox>
 #include <QFormLayout>
 #include <QLabel>
+#include <QHBoxLayout>
 #include <QLineEdit>
+#include <QPushButton>
+#include <QToolButton>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
 
@@ -25,7 +28,7 @@ QStringList materialNames(const SceneDocument& doc) {
 }
 
 QString materialFieldPath(const SceneDocument& doc) {
-    for (const FieldSpec& f : doc.typeUi().fields)
+    for (const FieldSpec& f : doc.typeUi().expandFields(doc.json()))
         if (f.kind == FieldSpec::Kind::Material) return f.path;
     return {};
 }
@@ -67,18 +70,69 @@ ScenePanel::ScenePanel(SceneDocument* doc, QWidget* parent) : QWidget(parent), d
     outer->addWidget(sceneError_);
     outer->addStretch(1);
     connect(doc_, &SceneDocument::changed, this, [this] {
-        if (builtFor_ != doc_->typeUi().type) rebuild();
+        if (builtFor_ != formSignature()) rebuild();
         refresh();
     });
     rebuild();
     refresh();
 }
 
+QString ScenePanel::formSignature() const {
+    return doc_->typeUi().type + "/" + QString::number(doc_->typeUi().listCount(doc_->json()));
+}
+
 void ScenePanel::rebuild() {
-    while (form_->rowCount() > 0) form_->removeRow(0);
+    // The old rows go later: a list's Add or Remove button rebuilds the form from its own click.
+    // Hiding a focused editor makes it commit: not while the form is being replaced.
+    refreshing_ = true;
+    while (form_->rowCount() > 0) {
+        const QFormLayout::TakeRowResult taken = form_->takeRow(0);
+        for (QLayoutItem* cell : {taken.labelItem, taken.fieldItem}) {
+            if (!cell) continue;
+            if (QWidget* w = cell->widget()) {
+                w->hide();
+                w->setObjectName(QString()); // not found by name while it waits to go
+                for (QObject* child : w->findChildren<QObject*>()) child->setObjectName(QString());
+                w->deleteLater();
+            }
+            delete cell;
+        }
+    }
+    refreshing_ = false;
     rows_.clear();
-    builtFor_ = doc_->typeUi().type;
-    for (const FieldSpec& spec : doc_->typeUi().fields) {
+    builtFor_ = formSignature();
+    const SceneTypeUi& type = doc_->typeUi();
+    const int items = type.listCount(doc_->json());
+    int item = -1;
+    auto addButton = [this, &type, items] {
+        auto* add = new QPushButton(type.list.addLabel, this);
+        add->setObjectName("addItem");
+        add->setEnabled(items < type.list.maxItems);
+        connect(add, &QPushButton::clicked, this, [this] { doc_->addListItem(); });
+        form_->addRow(add);
+    };
+    for (const FieldSpec& spec : type.expandFields(doc_->json())) {
+        if (spec.item != item) { // the title of a list item, with its Remove button
+            item = spec.item;
+            if (item < 0) {
+                addButton();
+            } else {
+                auto* head = new QWidget(this);
+                auto* h = new QHBoxLayout(head);
+                h->setContentsMargins(0, item > 0 ? 8 : 0, 0, 0);
+                auto* title = new QLabel("<b>" + type.list.itemTitle.arg(item + 1) + "</b>", head);
+                h->addWidget(title, 1);
+                auto* remove = new QToolButton(head);
+                remove->setText(tr("Remove"));
+                remove->setObjectName(QString("removeItem:%1").arg(item));
+                remove->setToolTip(tr("Remove %1 from the scene").arg(type.list.itemTitle.arg(item + 1)));
+                remove->setEnabled(items > type.list.minItems);
+                connect(remove, &QToolButton::clicked, this,
+                        [this, item] { doc_->removeListItem(item); });
+                h->addWidget(remove);
+                form_->addRow(head);
+            }
+        }
         Row row;
         row.spec = spec;
         if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material ||
@@ -104,6 +158,7 @@ void ScenePanel::rebuild() {
         row.error = addFieldRow(this, form_, spec, row.editor, "error:" + spec.path);
         rows_.push_back(row);
     }
+    if (item >= 0) addButton(); // a list and nothing after it
 }
 
 void ScenePanel::commit(const Row& row) {

@@ -9,8 +9,14 @@
 // (undo, redo, open). A problem that belongs to no form field (an unknown key in a file) is shown
 // at the bottom.
 //
+// A scene type with a list of bodies (the penetration's plates) shows one titled group of rows per
+// item ("Plate 2"), each with a Remove button (while more than the minimum remain), and an Add
+// button after the last; adding or removing is one undoable edit, and the form is rebuilt when the
+// number of items changes.
+//
 // Object names, for tests and style sheets: the editor of a field is named by its path
-// ("chain.automata"), its message label "error:" + path, the bottom message "sceneError".
+// ("chain.automata", "penetration.plates.1.thickness"), its message label "error:" + path, the
+// bottom message "sceneError"; the list's buttons "addItem" and "removeItem:N".
 #pragma once
 
 #include "SceneDocument.hpp"
@@ -46,8 +52,9 @@ private:
 
     SceneDocument* doc_;
     QFormLayout* form_ = nullptr;
+    QString formSignature() const;
     QLabel* sceneError_ = nullptr;
-    QString builtFor_;
+    QString builtFor_; // the type and the list's length the form was built for
     QList<Row> rows_;
     bool refreshing_ = false;
 };

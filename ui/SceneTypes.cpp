@@ -1,5 +1,5 @@
 // SceneTypes: the chain's rows and the 2D scene family's (compression specimen, rod and plates).
-// The penetration form edits the first plate; more plates are edited in the file.
+// The penetration form edits every plate (a list: add, remove, each plate's fields).
 #include "SceneTypes.hpp"
 
 #include <cmath>
@@ -72,16 +72,26 @@ QList<SceneTypeUi> makeTypes() {
     penetration.type = "penetration";
     penetration.title = "2D rod penetrating plates";
     penetration.defaultScene = "penetration.json";
+    penetration.list.arrayPath = "penetration.plates";
+    penetration.list.itemTitle = "Plate %1";
+    penetration.list.addLabel = "Add plate";
+    penetration.list.fields = {
+        {"thickness", "Thickness", K::Number, "mm", 1e3, {}, "Thickness of the plate (along y)."},
+        {"width", "Width", K::Number, "mm", 1e3, {},
+         "Width of the plate (along x, centred on the rod's axis)."},
+        {"gap", "Gap above", K::Number, "mm", 1e3, {},
+         "Free space between this plate and the one above it."},
+        {"material", "Material", K::Material, "", 1.0, {}, "Material of the plate."},
+        {"orientation", "Lattice orientation", K::Number, "\u00b0", 1.0, {},
+         "Rotation of the plate's lattice: 0 puts close-packed rows along x, 30 along y."},
+    };
+    penetration.list.notOnFirst = {"gap"};
     penetration.fields = {
-        {"penetration.plates.0.thickness", "Plate thickness", K::Number, "mm", 1e3, {},
-         "Thickness of the first plate."},
-        {"penetration.plates.0.width", "Plate width", K::Number, "mm", 1e3, {},
-         "Width of the first plate."},
-        {"penetration.plates.0.material", "Plate material", K::Material, "", 1.0, {},
-         "Material of the first plate."},
         {"penetration.rod.velocity", "Rod velocity", K::Number, "m/s", 1.0, {}, "Impact speed."},
         {"penetration.rod.length", "Rod length", K::Number, "mm", 1e3, {}, "Length of the rod."},
         {"penetration.rod.width", "Rod width", K::Number, "mm", 1e3, {}, "Width of the rod."},
+        {"penetration.rod.standoff", "Rod stand-off", K::Number, "mm", 1e3, {},
+         "Gap between the rod's nose and the first plate at t = 0 (drag the rod in the view)."},
         {"penetration.rod.obliquity", "Obliquity", K::Number, "\u00b0", 1.0, {},
          "Angle between the rod's axis and the plate normal."},
         {"penetration.rod.material", "Rod material", K::Material, "", 1.0, {},
@@ -117,6 +127,32 @@ Json SceneTypeUi::defaultDocument() const {
     const auto it = scenes.find(defaultScene.toStdString());
     // Every name in the table is a file of resources/scenes/ (tst_Gui opens each).
     return it != scenes.end() ? Json::parse(it->second) : Json::object();
+}
+
+int SceneTypeUi::listCount(const Json& doc) const {
+    if (list.arrayPath.isEmpty()) return 0;
+    const Json* node = &doc;
+    for (const QString& seg : list.arrayPath.split('.')) {
+        if (!node->is_object()) return 0;
+        const auto it = node->find(seg.toStdString());
+        if (it == node->end()) return 0;
+        node = &*it;
+    }
+    return node->is_array() ? static_cast<int>(node->size()) : 0;
+}
+
+QList<FieldSpec> SceneTypeUi::expandFields(const Json& doc) const {
+    QList<FieldSpec> out;
+    const int n = listCount(doc);
+    for (int k = 0; k < n; ++k)
+        for (FieldSpec f : list.fields) {
+            if (k == 0 && list.notOnFirst.contains(f.path)) continue;
+            f.path = QString("%1.%2.%3").arg(list.arrayPath).arg(k).arg(f.path);
+            f.item = k;
+            out << f;
+        }
+    out << fields;
+    return out;
 }
 
 const QList<SceneTypeUi>& sceneTypes() {

@@ -39,6 +39,22 @@ struct FieldSpec {
     double perSi = 1.0;
     QStringList choices;
     QString help;    // tooltip: what the field means
+    // Set on the rows expandFields() makes for one item of a list (a plate): the item's index.
+    int item = -1;
+};
+
+// A list of like bodies (the penetration scene's plates) edited item by item: the form shows a
+// titled group of `fields` per item of the array at `arrayPath` (paths relative to the item), with
+// buttons to add and remove items. A field named in `notOnFirst` is not shown for item 0 (a first
+// plate's gap means nothing).
+struct ListSpec {
+    QString arrayPath;    // "penetration.plates"; empty: the scene type has no list
+    QString itemTitle;    // "Plate %1" (numbered from 1)
+    QString addLabel;     // "Add plate"
+    QList<FieldSpec> fields;
+    QStringList notOnFirst;
+    int minItems = 1, maxItems = 20;
+    double newItemGap = 0.005; // m, the gap of an added item below the last one
 };
 
 struct PlotSpec {
@@ -53,8 +69,15 @@ struct SceneTypeUi {
     QString type;         // the scene file's "type"
     QString title;        // for menus
     QString defaultScene; // file name of its default document in resources/scenes/ (embedded)
-    QList<FieldSpec> fields;
+    QList<FieldSpec> fields; // the fields outside the list
+    ListSpec list;           // shown before `fields`
     QList<PlotSpec> plots;
+
+    // Every editable field of `doc` in form order: the list's fields for each of its items (with
+    // concrete paths, "penetration.plates.1.thickness", and `item` set), then `fields`.
+    QList<FieldSpec> expandFields(const Json& doc) const;
+    // The number of items of the list in `doc` (0 when the type has no list or doc none).
+    int listCount(const Json& doc) const;
 
     // The default document, read from the example scene embedded in the program.
     Json defaultDocument() const;

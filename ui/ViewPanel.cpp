@@ -1,6 +1,7 @@
 // ViewPanel: controls, the snapshot-to-layer update, and the hover readout.
 #include "ViewPanel.hpp"
 
+#include "SceneHandles.hpp"
 #include "VtkView.hpp"
 
 #include <QCheckBox>
@@ -71,6 +72,9 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     view_ = new VtkView(this);
     view_->setObjectName("vtkView");
     layer_ = std::make_unique<AutomataLayer>(view_->renderer());
+    handles_ = std::make_unique<SceneHandles>(view_->renderer());
+    view_->setDragHandler(handles_.get());
+    connect(handles_.get(), &SceneHandles::dragMoved, view_, qOverload<>(&QWidget::update));
     layout->addWidget(view_, 1);
     readout_ = new QLabel(this);
     readout_->setObjectName("hoverReadout");
@@ -81,6 +85,7 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     connect(view_, &VtkView::aboutToRender, this, [this](int w, int h) {
         if (follow_) layer_->fitCamera(w, h);
         layer_->updateAnnotations(w, h);
+        handles_->updateOverlay(view_->worldPerPixel());
     });
     connect(view_, &VtkView::cameraMoved, this, [this] { follow_ = false; });
     clock_.start();
@@ -97,7 +102,15 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     unit_->setText(fieldInfo(field_).unit);
 }
 
-ViewPanel::~ViewPanel() = default;
+ViewPanel::~ViewPanel() {
+    view_->setDragHandler(nullptr);
+    handles_.reset();
+}
+
+void ViewPanel::setCaption(const QString& caption) {
+    layer_->setCaption(caption);
+    view_->update();
+}
 
 void ViewPanel::setField(Field f) {
     if (f == field_) return;

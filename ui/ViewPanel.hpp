@@ -9,6 +9,11 @@
 // with a large scene this keeps the window answering clicks and keys between frames. The camera follows the automata (fitted before each frame)
 // until the user pans or zooms; "Fit" goes back to following.
 //
+// In scene-setup mode the window shows a preview of the scene's lattice (a snapshot of the built,
+// unstepped scene) and the panel's SceneHandles draw the bodies' outlines with drag handles over
+// it (move the rod, stretch a plate); the view hands left-button drags that start on a handle to
+// them, and pans otherwise. A caption (setCaption) replaces the time label, e.g. for the preview.
+//
 // The panel keeps a pointer to the snapshot last shown (RunController's, valid until its next
 // tick); clear() must be called before that run is discarded.
 //
@@ -33,6 +38,7 @@ class QLineEdit;
 
 namespace mca::ui {
 
+class SceneHandles;
 class VtkView;
 
 class ViewPanel : public QWidget {
@@ -43,6 +49,9 @@ public:
     ~ViewPanel() override;
 
     VtkView* view() const { return view_; }
+    SceneHandles* handles() const { return handles_.get(); }
+    // Text shown instead of the time label ("" restores the time label).
+    void setCaption(const QString& caption);
     const AutomataLayer& layer() const { return *layer_; }
     Field field() const { return field_; }
     void setField(Field f);
@@ -73,6 +82,7 @@ private:
 
     VtkView* view_ = nullptr;
     std::unique_ptr<AutomataLayer> layer_;
+    std::unique_ptr<SceneHandles> handles_; // before the view's renderer goes, like layer_
     QComboBox* fieldCombo_ = nullptr;
     QCheckBox* autoRange_ = nullptr;
     QLineEdit* min_ = nullptr;

@@ -178,7 +178,13 @@ QPointF VtkView::toWidget(QPointF world) const {
 }
 
 void VtkView::mousePressEvent(QMouseEvent* e) {
-    if (e->button() == Qt::LeftButton || e->button() == Qt::MiddleButton) {
+    if (e->button() == Qt::LeftButton && handler_ && !dragging_ &&
+        handler_->pressAt(toWorld(e->position()), worldPerPixel())) {
+        handleDragging_ = true;
+        e->accept();
+        return;
+    }
+    if ((e->button() == Qt::LeftButton || e->button() == Qt::MiddleButton) && !handleDragging_) {
         dragging_ = true;
         lastDrag_ = e->position();
         e->accept();
@@ -189,7 +195,10 @@ void VtkView::mousePressEvent(QMouseEvent* e) {
 
 void VtkView::mouseMoveEvent(QMouseEvent* e) {
     const QPointF p = e->position();
-    if (dragging_) {
+    if (handleDragging_ && handler_) {
+        handler_->dragTo(toWorld(p));
+        update();
+    } else if (dragging_) {
         vtkCamera* cam = d_->renderer->GetActiveCamera();
         const double s = worldPerPixel();
         const double dx = -(p.x() - lastDrag_.x()) * s, dy = (p.y() - lastDrag_.y()) * s;
@@ -201,12 +210,21 @@ void VtkView::mouseMoveEvent(QMouseEvent* e) {
         lastDrag_ = p;
         emit cameraMoved();
         update();
+    } else if (handler_) {
+        setCursor(handler_->cursorAt(toWorld(p), worldPerPixel()));
     }
     const QPointF w = toWorld(p);
     emit pointerMoved(w.x(), w.y());
 }
 
 void VtkView::mouseReleaseEvent(QMouseEvent* e) {
+    if (handleDragging_ && e->button() == Qt::LeftButton) {
+        handleDragging_ = false;
+        if (handler_) handler_->releaseAt(toWorld(e->position()));
+        update();
+        e->accept();
+        return;
+    }
     if (dragging_ && (e->button() == Qt::LeftButton || e->button() == Qt::MiddleButton)) {
         dragging_ = false;
         e->accept();

@@ -6,7 +6,9 @@
 // widget decides when to render: one paintGL (after update()) renders once; VTK's interactor never
 // renders by itself. The view is 2D: a parallel-projection camera looking down -z, panned with
 // the left or middle button and zoomed with the wheel about the pointer (the camera is moved
-// directly; VTK's interactor styles map buttons for image window/level, not for this).
+// directly; VTK's interactor styles map buttons for image window/level, not for this). A drag
+// handler (setDragHandler) may take left-button drags that start on one of its handles; the middle
+// button always pans.
 //
 // The header names VTK types only by forward declaration, so users of the widget need no VTK.
 // Never show() this widget under QT_QPA_PLATFORM=offscreen (Qt 6.4 crashes); under Xvfb with the
@@ -22,6 +24,20 @@ class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
 
 namespace mca::ui {
+
+// Something in the view the user can drag with the left button (a handle of the scene being set
+// up). The view asks it first on every left press; what it declines pans the view. World points in
+// m; `perPixel` is the view's world metres per logical pixel (for pick tolerances).
+class ViewDragHandler {
+public:
+    virtual ~ViewDragHandler() = default;
+    // True takes the drag: the moves and the release go to dragTo/releaseAt, the camera stays.
+    virtual bool pressAt(QPointF world, double perPixel) = 0;
+    virtual void dragTo(QPointF world) = 0;
+    virtual void releaseAt(QPointF world) = 0;
+    // The cursor to show over `world` while no button is down.
+    virtual Qt::CursorShape cursorAt(QPointF world, double perPixel) const = 0;
+};
 
 class VtkView : public QOpenGLWidget {
     Q_OBJECT
@@ -39,6 +55,11 @@ public:
     QPointF toWidget(QPointF world) const;
     // World metres per logical pixel.
     double worldPerPixel() const;
+    // The handler asked before a left-button pan (null: left drags pan); not owned.
+    void setDragHandler(ViewDragHandler* handler) {
+        handler_ = handler;
+        handleDragging_ = false;
+    }
 
     // Wall time of the last paintGL (render and blit), s, and the number of frames painted.
     double lastFrameSeconds() const { return lastFrameSeconds_; }
@@ -77,7 +98,9 @@ private:
     std::unique_ptr<Impl> d_;
     QMetaObject::Connection contextConnection_;
     bool ready_ = false;
-    bool dragging_ = false;
+    ViewDragHandler* handler_ = nullptr;
+    bool dragging_ = false;       // panning
+    bool handleDragging_ = false; // the handler has the drag
     QPointF lastDrag_;
     QString glRenderer_;
     double lastFrameSeconds_ = 0.0;

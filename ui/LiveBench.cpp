@@ -146,7 +146,9 @@ int runLiveBench(const QString& scenePath, double seconds, QTextStream& out) {
         const auto cpu0 = threadCpuSeconds();
         QElapsedTimer t;
         t.start();
-        SolverRunner runner(scene);
+        RunnerOptions alone;
+        alone.threads = MainWindow::solverThreads(); // as in the window: the comparison is fair
+        SolverRunner runner(scene, alone);
         while (t.elapsed() < seconds * 1000.0) {
             runner.takeNewest();
             QThread::msleep(33);

@@ -15,6 +15,7 @@
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
 
+#include <QThread>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -243,6 +244,7 @@ bool MainWindow::startRun() {
     RunnerOptions options;
     options.fields = view_->fieldMask();
     options.niceness = solverNiceness_;
+    options.threads = solverThreads();
     run_->start(*doc_->scene(), options);
     resultsSaved_ = false;
     view_->fitToAutomata();
@@ -250,6 +252,8 @@ bool MainWindow::startRun() {
     updateActions();
     return true;
 }
+
+int MainWindow::solverThreads() { return std::max(1, QThread::idealThreadCount() - 1); }
 
 bool MainWindow::resetRun() {
     if (!run_->hasRun()) return true;

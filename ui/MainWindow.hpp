@@ -84,6 +84,9 @@ public:
     // The longest interval between the solver's snapshots while the view is slow to draw, s.
     static constexpr double kMaxPublishInterval = 0.25;
     void setSolverNiceness(int nice) { solverNiceness_ = nice; }
+    // The solver's OpenMP threads for the runs this window starts: every core but one, which the
+    // GUI thread and the renderer keep (at least 1).
+    static int solverThreads();
 
     SceneDocument* document() const { return doc_; }
     RunController* runController() const { return run_; }

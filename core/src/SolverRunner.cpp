@@ -7,6 +7,8 @@
 // throughput figures do not include pauses.
 #include "mca/SolverRunner.hpp"
 
+#include <omp.h>
+
 #include "mca/SceneBuilder.hpp"
 #include "mca/Simulation.hpp"
 
@@ -171,6 +173,7 @@ void SolverRunner::publish(const Simulation* sim) {
 void SolverRunner::threadMain(std::stop_token stop) {
     if (options_.niceness > 0) // per thread on Linux: PRIO_PROCESS with the thread's id
         setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), std::min(options_.niceness, 19));
+    if (options_.threads > 0) omp_set_num_threads(options_.threads); // this thread's regions
     std::unique_ptr<Simulation> sim;
     // Ends the run: the final snapshot, then the flag readers may poll. `message` replaces the
     // current one (a warning, or none) when given.

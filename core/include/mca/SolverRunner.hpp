@@ -53,6 +53,9 @@ struct RunnerOptions {
     // raises it so that its own thread (and the X server and llvmpipe) get the CPU when they need
     // it; the solver still has every cycle they leave.
     int niceness = 0;
+    // OpenMP threads of the solver's loops (0: OpenMP's default, every core). A window leaves
+    // one core to itself and the renderer (MainWindow::solverThreads()).
+    int threads = 0;
 };
 
 class SolverRunner {

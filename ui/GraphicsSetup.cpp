@@ -17,6 +17,12 @@ void prepareGraphics() {
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     // Respect an explicit choice (a developer may want to try EGL); overwrite = 0.
     setenv("QT_XCB_GL_INTEGRATION", "xcb_glx", 0);
+    // Software rendering (llvmpipe) on one thread: the solver runs on every core but one
+    // (MainWindow::solverThreads()), and llvmpipe's default of one rasteriser per core took the
+    // solver's core at every frame. Measured with mca-studio --bench-live on 2 idle cores, 50k
+    // chain: the live view cost the solver 21.5 % of its throughput with the default, 3.5 % with
+    // one thread (frames 49 -> 59 ms). An explicit LP_NUM_THREADS wins.
+    setenv("LP_NUM_THREADS", "1", 0);
 
     QSurfaceFormat format;
     format.setRenderableType(QSurfaceFormat::OpenGL);

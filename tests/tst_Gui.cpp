@@ -19,14 +19,19 @@
 #include "SceneDocument.hpp"
 #include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
+#include "SequenceExport.hpp"
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
 
 #include "mca/SceneIO.hpp"
+#include "mca/SolverRunner.hpp"
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
+#include <QProgressDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProcess>
@@ -64,6 +69,31 @@ QStringList readCsv(const QString& path, QStringList* comments = nullptr) {
     return rows;
 }
 
+// Pixels within `tol` of `colour` in each channel.
+int countColour(const QImage& image, QRgb colour, int tol = 12) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const QRgb p = image.pixel(x, y);
+            n += std::abs(qRed(p) - qRed(colour)) <= tol && std::abs(qGreen(p) - qGreen(colour)) <= tol &&
+                 std::abs(qBlue(p) - qBlue(colour)) <= tol;
+        }
+    return n;
+}
+
+// The coarse penetration scene (automata of 2.5 mm: some 800) run to 15 us: the rod is in the
+// plate, lattice pairs have broken, rod and plate move. Null when it did not get there.
+std::unique_ptr<SolverRunner> runCoarsePenetration(FieldMask mask) {
+    SceneDesc scene = loadScene(MCA_SOURCE_DIR "/resources/scenes/penetration.json",
+                                {"solver.automaton_size=2.5e-3", "solver.end_time=1.5e-5"});
+    RunnerOptions o;
+    o.fields = mask;
+    auto runner = std::make_unique<SolverRunner>(scene, o);
+    if (!runner->waitFor([](const Snapshot& s) { return isFinal(s.state); }, std::chrono::seconds(60)))
+        return nullptr;
+    return runner;
+}
+
 bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) + 1e-300; }
 
 } // namespace
@@ -92,6 +122,10 @@ private slots:
     void unstableRunKeepsItsResults();
     void compressionAndChainRunInTheWindow();
     void cliRunWritesAnImage();
+    void velocityArrowsAreDrawn();
+    void cracksAreInTheSnapshotAndDrawn();
+    void cliExportsAnImageSequence();
+    void windowExportsAnImageSequence();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -862,6 +896,214 @@ void tst_Gui::cliRunWritesAnImage() {
     QVERIFY2(err.contains("already exists"), qPrintable(err));
     QCOMPARE(mca({"run", scene, "--image", dir_.filePath("c.png"), "--image-field", "heat"}, &err), 2);
     QVERIFY2(err.contains("unknown field"), qPrintable(err));
+}
+
+// Velocity arrows: on a hand-made snapshot with known motion (the right half of a grid moves to
+// the right) the arrows are drawn from the moving automata only, in their colour, pointing along
+// their velocity, with the fastest one arrowFullLength() long and a legend; a large scene is
+// subsampled to at most kMaxArrows arrows, the same ones every time. The view panel's checkbox
+// switches them on in the live view.
+void tst_Gui::velocityArrowsAreDrawn() {
+    auto grid = [](int side) {
+        Snapshot s;
+        const double d = 1e-3;
+        for (int r = 0; r < side; ++r)
+            for (int c = 0; c < side; ++c) {
+                s.x.push_back(static_cast<float>(c * d));
+                s.y.push_back(static_cast<float>(r * d));
+                s.radius.push_back(static_cast<float>(0.5 * d));
+                const bool moving = c >= side / 2;
+                s.fields[static_cast<std::size_t>(Field::VelocityX)].push_back(moving ? 100.0f : 0.0f);
+                s.fields[static_cast<std::size_t>(Field::VelocityY)].push_back(0.0f);
+                s.fields[static_cast<std::size_t>(Field::Body)].push_back(0.0f);
+            }
+        for (Field f : {Field::VelocityX, Field::VelocityY, Field::Body})
+            s.available[static_cast<std::size_t>(f)] = true;
+        s.bodyNames = {"grid"};
+        return s;
+    };
+    const Snapshot s = grid(10);
+    OffscreenRenderer r;
+    const QSize size(640, 400);
+    const QImage plain = r.render(s, Field::Body, {}, size).convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(r.layer().arrowCount(), std::size_t(0));
+    QCOMPARE(countColour(plain, AutomataLayer::kArrowColour), 0);
+    r.setOverlays(true, false);
+    const QImage arrows = r.render(s, Field::Body, {}, size).convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(r.layer().arrowCount(), std::size_t(100));
+    QVERIFY(close(r.layer().arrowMaxSpeed(), 100.0, 1e-6));
+    QVERIFY2(r.layer().arrowLegend().contains("100 m/s"), qPrintable(r.layer().arrowLegend()));
+    const int green = countColour(arrows, AutomataLayer::kArrowColour);
+    QVERIFY2(green > 200, qPrintable(QString::number(green)));
+    // Along each moving automaton's arrow (half its length to the right of its centre) the picture
+    // changed; beside a still automaton (up and left of its centre) it did not.
+    const double half = 0.5 * r.layer().arrowFullLength();
+    int changedMoving = 0, changedStill = 0, moving = 0, still = 0;
+    for (std::size_t k = 0; k < s.automata(); ++k) {
+        const bool m = s.field(Field::VelocityX)[k] > 0;
+        const QPointF at = m ? r.worldToPixel(s.x[k] + half, s.y[k])
+                             : r.worldToPixel(s.x[k] - 0.2e-3, s.y[k] + 0.2e-3);
+        bool changed = false;
+        for (int dy = -1; dy <= 1; ++dy) {
+            const int x = static_cast<int>(at.x()), y = static_cast<int>(at.y()) + dy;
+            changed = changed || plain.pixel(x, y) != arrows.pixel(x, y);
+        }
+        (m ? changedMoving : changedStill) += changed;
+        ++(m ? moving : still);
+    }
+    QVERIFY2(changedMoving >= moving * 9 / 10, qPrintable(QString("%1 of %2").arg(changedMoving).arg(moving)));
+    QCOMPARE(changedStill, 0);
+
+    // A big scene: subsampled, deterministically.
+    const Snapshot big = grid(100); // 10000 automata
+    r.render(big, Field::Body, {}, QSize(320, 200));
+    QCOMPARE(r.layer().arrowCount(), std::size_t(2500)); // every 4th
+    QVERIFY(r.layer().arrowCount() <= AutomataLayer::kMaxArrows);
+    const QImage a1 = r.render(big, Field::Body, {}, QSize(320, 200));
+    const QImage a2 = r.render(big, Field::Body, {}, QSize(320, 200));
+    QCOMPARE(a1, a2);
+
+    // The live view's toggle.
+    auto* box = window_->findChild<QCheckBox*>("showArrows");
+    QVERIFY(box && !box->isChecked());
+    box->click();
+    QVERIFY(window_->viewPanel()->layer().showArrows());
+    window_->viewPanel()->showSnapshot(&s); // drawn at once, or paced a frame later
+    QVERIFY(waitFor([&] { return window_->viewPanel()->layer().arrowCount() == 100; }));
+    window_->viewPanel()->clear();
+    box->click();
+    QVERIFY(!window_->viewPanel()->layer().showArrows());
+}
+
+// Cracks: a coarse penetration breaks lattice pairs; the snapshot carries their faces only when
+// the mask asks for them, and the picture shows them in the crack colour (none without them).
+void tst_Gui::cracksAreInTheSnapshotAndDrawn() {
+    auto runner = runCoarsePenetration(FieldMask::all().withCracks());
+    QVERIFY(runner);
+    const Snapshot& s = runner->snapshot();
+    QCOMPARE(s.state, RunState::Finished);
+    const std::size_t cracks = s.crackCount();
+    QVERIFY2(cracks >= 5, qPrintable(QString::number(cracks)));
+    QCOMPARE(s.cracks.size(), 4 * cracks);
+    // Each segment is about an automaton long, and lies between two automata (its midpoint is
+    // some half automaton from the nearest centre).
+    const double d = 2.5e-3;
+    for (std::size_t k = 0; k < cracks; ++k) {
+        const float* c = s.cracks.data() + 4 * k;
+        const double len = std::hypot(c[2] - c[0], c[3] - c[1]);
+        QVERIFY2(len > 0.2 * d && len < 2.1 * d, qPrintable(QString::number(len)));
+    }
+    // Its series counts the broken pairs too.
+    SeriesHistory h;
+    h.append(s.series);
+    const int col = h.column("broken_pairs");
+    QVERIFY(col >= 0 && h.rowCount() > 0);
+    QVERIFY(h.at(h.rowCount() - 1, static_cast<std::size_t>(col)) > 0);
+
+    OffscreenRenderer r;
+    const QSize size(640, 480);
+    const QImage plain = r.render(s, Field::Pressure, {}, size).convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(countColour(plain, AutomataLayer::kCrackColour, 20), 0);
+    r.setOverlays(false, true);
+    const QImage shown = r.render(s, Field::Pressure, {}, size).convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(r.layer().crackCount(), cracks);
+    const int yellow = countColour(shown, AutomataLayer::kCrackColour, 20);
+    QVERIFY2(yellow > 20, qPrintable(QString::number(yellow)));
+
+    // Without the bit, nothing is collected.
+    auto without = runCoarsePenetration(FieldMask::only(Field::Pressure));
+    QVERIFY(without);
+    QCOMPARE(without->snapshot().crackCount(), std::size_t(0));
+
+    // The live view asks for them while the checkbox is on.
+    auto* box = window_->findChild<QCheckBox*>("showCracks");
+    QVERIFY(box);
+    QVERIFY(!window_->viewPanel()->fieldMask().hasCracks());
+    box->click();
+    QVERIFY(window_->viewPanel()->fieldMask().hasCracks());
+    QVERIFY(window_->viewPanel()->fieldMask().has(Field::Pressure));
+    box->click();
+}
+
+// mca-studio --offscreen SCENE --export-sequence DIR --every T: one frame at 0, T, 2T, ... up to
+// the end, each a real picture and each different; a non-empty folder is refused without
+// --overwrite; bad --every values are refused with exit code 2.
+void tst_Gui::cliExportsAnImageSequence() {
+    const QString scene = MCA_SOURCE_DIR "/resources/scenes/chain-linear.json";
+    auto studio = [&](const QStringList& args, QString* err) {
+        QProcess p;
+        p.start(MCA_STUDIO_PATH, args);
+        if (!p.waitForFinished(60000)) return -1;
+        *err = QString::fromUtf8(p.readAllStandardError());
+        return p.exitCode();
+    };
+    const QString out = dir_.filePath("sequence");
+    const QStringList args = {"--offscreen", scene, "--export-sequence", out, "--every", "1e-6",
+                              "--set", "solver.end_time=4e-6", "--size", "320x160",
+                              "--field", "velocity_x", "--arrows"};
+    QString err;
+    QCOMPARE(studio(args, &err), 0);
+    QVERIFY2(err.contains("wrote 5 frames"), qPrintable(err));
+    const QStringList files = QDir(out).entryList(QDir::Files, QDir::Name);
+    QCOMPARE(files, (QStringList{"frame-0000.png", "frame-0001.png", "frame-0002.png",
+                                 "frame-0003.png", "frame-0004.png"}));
+    QList<QImage> frames;
+    for (const QString& f : files) {
+        QImage image(QDir(out).filePath(f));
+        QCOMPARE(image.size(), QSize(320, 160));
+        QSet<QRgb> colours;
+        for (int y = 0; y < image.height(); y += 2)
+            for (int x = 0; x < image.width(); x += 2) colours.insert(image.pixel(x, y));
+        QVERIFY2(colours.size() > 5, qPrintable(f));
+        frames << image;
+    }
+    for (int k = 1; k < frames.size(); ++k) QVERIFY2(frames[k] != frames[k - 1], qPrintable(files[k]));
+    // The chain's automata (the middle row of the picture) change between the first and last.
+    int differ = 0;
+    for (int x = 0; x < 320; ++x) differ += frames.front().pixel(x, 80) != frames.back().pixel(x, 80);
+    QVERIFY2(differ > 20, qPrintable(QString::number(differ)));
+
+    const QDateTime written = QFileInfo(QDir(out).filePath("frame-0000.png")).lastModified();
+    QCOMPARE(studio(args, &err), 2);
+    QVERIFY2(err.contains("not empty") && err.contains("--overwrite"), qPrintable(err));
+    QCOMPARE(QFileInfo(QDir(out).filePath("frame-0000.png")).lastModified(), written);
+    QCOMPARE(studio({"--offscreen", scene, "--export-sequence", dir_.filePath("s2"), "--every", "1"}, &err), 2);
+    QVERIFY2(err.contains("--every 1: out of range"), qPrintable(err));
+    QCOMPARE(studio({"--offscreen", scene, "--export-sequence", dir_.filePath("s3")}, &err), 2);
+    QVERIFY2(err.contains("needs --every"), qPrintable(err));
+    QVERIFY(!QFileInfo::exists(dir_.filePath("s2")) && !QFileInfo::exists(dir_.filePath("s3")));
+}
+
+// File > Export image sequence... for the current scene runs in the background with a progress
+// dialog: the window keeps answering, the frames come out; a second one can be cancelled.
+void tst_Gui::windowExportsAnImageSequence() {
+    QVERIFY(window_->action("exportSequence"));
+    type("solver.end_time", "3"); // us
+    const QString out = dir_.filePath("window-sequence");
+    QString error;
+    QVERIFY2(window_->exportSequence(out, 1e-6, QSize(320, 160), false, &error), qPrintable(error));
+    SequenceExporter* job = window_->sequenceExporter();
+    QVERIFY(job && job->running());
+    QCOMPARE(job->framesTotal(), 4);
+    QVERIFY(window_->findChild<QProgressDialog*>("sequenceProgress"));
+    QVERIFY(!window_->exportSequence(out, 1e-6, QSize(320, 160), false, &error)); // one at a time
+    QVERIFY(waitFor([&] { return !job->running(); }));
+    QCOMPARE(job->outcome(), SequenceExporter::Outcome::Written);
+    QCOMPARE(QDir(out).entryList({"frame-*.png"}, QDir::Files).size(), 4);
+    QVERIFY(QDir(out).entryList({"*.partial"}, QDir::Files).isEmpty());
+    QVERIFY(!QImage(QDir(out).filePath("frame-0003.png")).isNull());
+    // Not into a non-empty folder unless told.
+    QVERIFY(!window_->exportSequence(out, 1e-6, QSize(320, 160), false, &error));
+    QVERIFY2(error.contains("not empty"), qPrintable(error));
+
+    typeLongChain();
+    QVERIFY2(window_->exportSequence(dir_.filePath("cancelled"), 1e-6, QSize(320, 160), false, &error),
+             qPrintable(error));
+    job = window_->sequenceExporter();
+    QVERIFY(waitFor([&] { return job->framesWritten() >= 1; }));
+    job->cancel();
+    QVERIFY(!job->running());
+    QCOMPARE(job->outcome(), SequenceExporter::Outcome::Cancelled);
 }
 
 int main(int argc, char** argv) {

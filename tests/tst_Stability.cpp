@@ -120,6 +120,15 @@ private slots:
         }
     }
 
+    // Random scene 0627 (a compression specimen whose shear speed exceeds its bulk speed, at a
+    // time-step factor of 0.82) blows up by orders of magnitude per step between two energy
+    // checks; its kinetic energy overflowed and history.csv got NaN. Speeds beyond 1e6 m/s now stop
+    // the run at once, before anything overflows: exit 3, a message, finite outputs.
+    void blowUpStopsBeforeOverflow() {
+        const std::string dir = std::string(MCA_TEST_DATA_DIR) + "/stability/";
+        checkCleanStop(loadScene(dir + "blow-up-overflows-energy.json"), "speed (m/s), over 1e6");
+    }
+
     // Found by the stability bench: at 1000 m/s the piston drives the first cells to K'/K ~ 3
     // before the scheduled dt update, and the chain was stable only up to C = 0.5. The dt now
     // shrinks at once when K' outgrows it, so C = 0.9 runs; a piston at 10 km/s into a linear chain

@@ -129,7 +129,7 @@ void Simulation::stageHalfKickBoundaries() {
     for (std::size_t k = 0; k < n; ++k) {
         a.vx[k] += h * a.fx[k] * a.invMassX[k];
         a.vy[k] += h * a.fy[k] * a.invMassY[k];
-        finite &= std::isfinite(a.vx[k]) && std::isfinite(a.vy[k]);
+        finite &= std::abs(a.vx[k]) <= kMaxSpeed && std::abs(a.vy[k]) <= kMaxSpeed;
     }
     viscousWork_ += viscousPower_ * dt_;
     const double power = drivenPower();
@@ -143,6 +143,10 @@ void Simulation::stageHalfKickBoundaries() {
                 break;
             }
         }
+        for (std::size_t k = 0; k < n && !stopped(); ++k)
+            if (!(std::abs(a.vx[k]) <= kMaxSpeed && std::abs(a.vy[k]) <= kMaxSpeed))
+                stop(Instability::Kind::EnergyBlowUp, static_cast<std::int64_t>(k), "speed (m/s), over 1e6",
+                     std::max(std::abs(a.vx[k]), std::abs(a.vy[k])), time_ + dt_);
     }
 }
 

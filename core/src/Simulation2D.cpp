@@ -825,6 +825,7 @@ void Simulation::stageHalfKickBoundaries2D() {
     const double dt = dt_;
     const std::size_t n = a.size();
     const double kappa = config.edgeDamping;
+    const double d0 = config.referenceSize;
     const double edgeArea = 0.5 * std::sqrt(3.0) * config.referenceSize; // row spacing x 1 m
     // sum[0]: energy removed at the edges; count: non-finite automata.
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
@@ -862,7 +863,11 @@ void Simulation::stageHalfKickBoundaries2D() {
                 a.vx[k] = (1.0 - kappa) * v;
                 s.sum[0] += 0.5 * a.mass[k] * (v * v - a.vx[k] * a.vx[k]);
             }
-            if (!(std::isfinite(a.vx[k]) && std::isfinite(a.vy[k]) && std::isfinite(a.omega[k]))) ++s.count;
+            // Non-finite, or faster than any valid scene can make an automaton (kMaxSpeed): a
+            // blow-up caught here, before its energies overflow into the outputs.
+            if (!(std::abs(a.vx[k]) <= kMaxSpeed && std::abs(a.vy[k]) <= kMaxSpeed &&
+                  std::abs(a.omega[k]) * d0 <= kMaxSpeed))
+                ++s.count;
         }
     });
     bool finite = true;
@@ -875,13 +880,21 @@ void Simulation::stageHalfKickBoundaries2D() {
     boundaryWork_ += 0.5 * (power + lastDrivenPower_) * dt_;
     lastDrivenPower_ = power;
     if (!finite) {
+        std::int64_t fastest = -1;
+        double top = -1.0;
         for (std::size_t k = 0; k < n; ++k) {
             if (!std::isfinite(a.vx[k]) || !std::isfinite(a.vy[k]) || !std::isfinite(a.omega[k])) {
                 stop(Instability::Kind::NonFinite, static_cast<std::int64_t>(k), "velocity",
                      std::isfinite(a.vx[k]) ? a.vy[k] : a.vx[k], time_ + dt_);
-                break;
+                return;
+            }
+            const double v = std::max({std::abs(a.vx[k]), std::abs(a.vy[k]), std::abs(a.omega[k]) * d0});
+            if (v > top) {
+                top = v;
+                fastest = static_cast<std::int64_t>(k);
             }
         }
+        stop(Instability::Kind::EnergyBlowUp, fastest, "speed (m/s), over 1e6", top, time_ + dt_);
     }
 }
 

@@ -8,6 +8,8 @@
 //                      automaton is in (the cells on either side of it);
 //   VonMises, PlasticStrain   2D with the plasticity stage (which keeps them current);
 //   Damage             2D: unlinked / initially linked pairs of the automaton.
+//   cracks (not a Field; FieldMask::withCracks): the lattice pairs (the first
+//                      pairs.size() - contactPairs() pairs) whose state is Unlinked.
 // What a scene does not have is zeros, flagged not available. A new per-automaton array in the
 // solver state plugs in here, in fillField, and nowhere else.
 #include "mca/Snapshot.hpp"
@@ -119,6 +121,28 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
     return false;
 }
 
+// One segment per broken lattice pair: the crack face at the pair's midpoint, perpendicular to the
+// line of centres, of the pair's contact-face length (area per metre in 2D; d when it has none).
+void fillCracks(const Simulation& sim, std::vector<float>& out) {
+    out.clear(); // keeps the capacity: no allocation once the count is stable
+    const Pairs& p = sim.pairs;
+    const Automata& a = sim.automata;
+    const std::size_t lattice = p.size() - std::min(p.size(), sim.contactPairs());
+    const double d = sim.config.referenceSize;
+    for (std::size_t k = 0; k < lattice; ++k) {
+        if (p.state[k] != PairState::Unlinked) continue;
+        const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
+        const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i];
+        const double len = std::hypot(dx, dy);
+        const double nx = len > 0.0 ? dx / len : 1.0, ny = len > 0.0 ? dy / len : 0.0;
+        const double face = p.area[k] > 0.0 && p.area[k] < 2.0 * d ? p.area[k] : d;
+        const double h = 0.5 * face;
+        const double mx = 0.5 * (a.x[i] + a.x[j]), my = 0.5 * (a.y[i] + a.y[j]);
+        out.insert(out.end(), {static_cast<float>(mx - h * ny), static_cast<float>(my + h * nx),
+                               static_cast<float>(mx + h * ny), static_cast<float>(my - h * nx)});
+    }
+}
+
 } // namespace
 
 const FieldInfo& fieldInfo(Field f) {
@@ -173,6 +197,8 @@ void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask) {
             out.available[k] = false;
         }
     }
+    if (mask.hasCracks()) fillCracks(sim, out.cracks);
+    else out.cracks.clear();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -54,6 +54,10 @@ inline double sideEnergyDensity(double s, double tau, double shearModulus) {
     return shearModulus > 0.0 ? (s * s + tau * tau) / (4.0 * shearModulus) : 0.0;
 }
 
+// No valid scene moves an automaton faster than this (impacts up to 2e4 m/s, sound speeds far
+// below): a faster one is a blow-up, stopped before its energies overflow (m/s).
+inline constexpr double kMaxSpeed = 1e6;
+
 struct EnergyBalance {
     double kinetic = 0.0;        // J (per unit thickness where 2D)
     double elastic = 0.0;        // J, stored in pair cells

@@ -57,7 +57,8 @@ std::optional<Field> fieldFromName(std::string_view name);
 // "body, material, velocity_magnitude, ..." for messages listing the allowed names.
 std::string fieldNameList();
 
-// A set of fields, one bit per Field.
+// A set of fields, one bit per Field, and one more bit for the broken pairs (Snapshot::cracks),
+// which is not a per-automaton field and not in all(): a viewer asks for it with withCracks().
 class FieldMask {
 public:
     constexpr FieldMask() = default;
@@ -67,10 +68,15 @@ public:
     constexpr bool has(Field f) const { return (bits_ & bit(f)) != 0; }
     constexpr FieldMask with(Field f) const { return FieldMask(bits_ | bit(f)); }
     constexpr FieldMask without(Field f) const { return FieldMask(bits_ & ~bit(f)); }
+    constexpr bool hasCracks() const { return (bits_ & kCracksBit) != 0; }
+    constexpr FieldMask withCracks(bool on = true) const {
+        return FieldMask(on ? bits_ | kCracksBit : bits_ & ~kCracksBit);
+    }
     constexpr std::uint32_t bits() const { return bits_; }
     constexpr bool operator==(const FieldMask&) const = default;
 
 private:
+    static constexpr std::uint32_t kCracksBit = 1u << 31;
     constexpr explicit FieldMask(std::uint32_t bits) : bits_(bits) {}
     static constexpr std::uint32_t bit(Field f) { return 1u << static_cast<unsigned>(f); }
     std::uint32_t bits_ = (1u << kFieldCount) - 1u; // default: every field
@@ -125,6 +131,11 @@ struct Snapshot {
     std::array<bool, kFieldCount> available{}; // the scene really has this field (else zeros)
     // Names of the indices of the Body and Material fields ("plate 1", "steel-4340").
     std::vector<std::string> bodyNames, materialNames;
+    // Broken lattice pairs (state Unlinked), when the mask asked for them (FieldMask::hasCracks;
+    // else empty): per pair one segment x0, y0, x1, y1 (m), the crack face between its two
+    // automata: centred on the pair's midpoint, perpendicular to the line of centres, as long as
+    // the pair's contact face (2D: its area per metre of thickness).
+    std::vector<float> cracks;
 
     SeriesBlock series;
 
@@ -132,6 +143,7 @@ struct Snapshot {
     bool hasField(Field f) const { return fields[static_cast<std::size_t>(f)].size() == x.size(); }
     const std::vector<float>& field(Field f) const { return fields[static_cast<std::size_t>(f)]; }
     bool isAvailable(Field f) const { return available[static_cast<std::size_t>(f)]; }
+    std::size_t crackCount() const { return cracks.size() / 4; }
 };
 
 // Copies the Simulation's counters, positions and the masked fields into `out`, reusing its

@@ -4,6 +4,9 @@
 //   mca-studio --offscreen SCENE.json --export-image OUT.png [--at-time T] [--field NAME]
 //              [--size WxH] [--set KEY=VALUE ...] [--overwrite]
 //                                                runs SCENE to T and writes the picture; no window
+//   mca-studio --offscreen SCENE.json --export-sequence DIR --every T [--field NAME] [--size WxH]
+//                                                DIR/frame-0000.png, ... at t = 0, T, 2T, ...
+//   (either: [--arrows] velocity arrows, [--cracks] the broken pairs)
 //   mca-studio --bench-live [SCENE.json] [--seconds S]
 //                                                measures the live view (frame time, event-loop
 //                                                latency, solver throughput with and without it)
@@ -58,14 +61,18 @@ int main(int argc, char** argv) {
     const QCommandLineOption fieldOpt("field", "Field to colour by (default: pressure).", "NAME", "pressure");
     const QCommandLineOption sizeOpt("size", "Picture size in pixels (default: 1280x720).", "WxH", "1280x720");
     const QCommandLineOption setOpt("set", "Override a scene field, as mca run --set.", "KEY=VALUE");
-    const QCommandLineOption overwriteOpt("overwrite", "Replace an existing picture.");
+    const QCommandLineOption overwriteOpt("overwrite", "Replace an existing picture (or the frames in a non-empty --export-sequence folder).");
+    const QCommandLineOption sequenceOpt("export-sequence", "Folder to write frame-0000.png, ... into (with --offscreen and --every).", "DIR");
+    const QCommandLineOption everyOpt("every", "Simulated time between the frames of --export-sequence, s.", "T");
+    const QCommandLineOption arrowsOpt("arrows", "Draw velocity arrows (with --offscreen).");
+    const QCommandLineOption cracksOpt("cracks", "Draw the broken lattice pairs (with --offscreen).");
     const QCommandLineOption benchOpt("bench-live", "Measure the live view and print a table.");
     const QCommandLineOption secondsOpt("seconds", "Seconds per bench-live measurement (default 4).", "S", "4");
     const QCommandLineOption screenshotOpt(
         "screenshot", "Open the window on SCENE, run it to --at-time, colour by --field, save a "
                       "picture of the whole window to FILE and quit.", "FILE");
     p.addOptions({offscreenOpt, imageOpt, atOpt, fieldOpt, sizeOpt, setOpt, overwriteOpt, benchOpt,
-                  secondsOpt, screenshotOpt});
+                  secondsOpt, screenshotOpt, sequenceOpt, everyOpt, arrowsOpt, cracksOpt});
     p.addPositionalArgument("scene", "Scene file to open.", "[SCENE.json]");
     p.process(*app);
 
@@ -77,6 +84,18 @@ int main(int argc, char** argv) {
         o.field = p.value(fieldOpt);
         o.overwrite = p.isSet(overwriteOpt);
         o.overrides = p.values(setOpt);
+        o.arrows = p.isSet(arrowsOpt);
+        o.cracks = p.isSet(cracksOpt);
+        o.sequenceDir = p.value(sequenceOpt);
+        if (p.isSet(everyOpt)) {
+            bool ok = false;
+            const double t = p.value(everyOpt).toDouble(&ok);
+            if (!ok) {
+                err << "--every " << p.value(everyOpt) << ": not a number; expected seconds, e.g. 1e-6\n";
+                return 2;
+            }
+            o.every = t;
+        }
         QString error;
         const auto size = mca::ui::parseImageSize(p.value(sizeOpt), &error);
         if (!size) {

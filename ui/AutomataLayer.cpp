@@ -19,6 +19,7 @@
 #include <vtkPointGaussianMapper.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkPolyDataMapper2D.h>
 #include <vtkProperty.h>
 #include <vtkProperty2D.h>
@@ -52,6 +53,8 @@ constexpr double kPalette[][3] = {{0.894, 0.467, 0.165}, {0.259, 0.522, 0.780},
                                   {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
                                   {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
 constexpr int kPaletteSize = 10;
+
+constexpr float kOverlayZ = 0.01f; // m toward the camera (at z = 1): drawn over the discs
 
 // 1, 2 or 5 times a power of ten, at most x.
 double niceBelow(double x) {
@@ -135,6 +138,40 @@ struct AutomataLayer::Impl {
     QString timeText;
     QString caption;
 
+    // Overlays: line sets in world coordinates at kOverlayZ (nearer the camera than the discs).
+    struct Lines {
+        vtkNew<vtkPolyData> poly;
+        vtkNew<vtkPoints> points;
+        vtkNew<vtkPolyDataMapper> mapper;
+        vtkNew<vtkActor> actor;
+        vtkIdType cells = -1; // segments the cell array was made for
+        // Sets `segments` segments (2 points each, filled by the caller in points()).
+        float* resize(vtkIdType segments) {
+            points->SetNumberOfPoints(2 * segments);
+            if (segments != cells) { // the connectivity only changes with the count
+                vtkNew<vtkCellArray> lines;
+                lines->AllocateExact(segments, 2 * segments);
+                for (vtkIdType k = 0; k < segments; ++k) {
+                    const vtkIdType ids[2] = {2 * k, 2 * k + 1};
+                    lines->InsertNextCell(2, ids);
+                }
+                poly->SetLines(lines);
+                cells = segments;
+            }
+            return segments ? static_cast<float*>(points->GetData()->GetVoidPointer(0)) : nullptr;
+        }
+        void modified() {
+            points->Modified();
+            poly->Modified();
+        }
+    };
+    Lines arrows, cracks;
+    vtkNew<vtkTextActor> arrowLabel;
+    bool showArrows = false, showCracks = false;
+    std::size_t arrowCount = 0, crackCount = 0;
+    double arrowLength = 0.0, arrowSpeed = 0.0;
+    QString arrowLegend;
+
     vtkLookupTable* lut() { return isCategorical ? categorical.Get() : continuous.Get(); }
     const vtkLookupTable* lut() const { return isCategorical ? categorical.Get() : continuous.Get(); }
 };
@@ -208,14 +245,43 @@ AutomataLayer::AutomataLayer(vtkRenderer* renderer) : d_(std::make_unique<Impl>(
     d.scaleLabel->GetTextProperty()->SetJustificationToCentered();
     renderer->AddActor2D(d.scaleLabel);
 
+    auto setUpLines = [&](Impl::Lines& l, QRgb colour, double width) {
+        l.points->SetDataTypeToFloat();
+        l.poly->SetPoints(l.points);
+        l.resize(0);
+        l.mapper->SetInputData(l.poly);
+        l.mapper->ScalarVisibilityOff();
+        l.actor->SetMapper(l.mapper);
+        l.actor->GetProperty()->SetColor(qRed(colour) / 255.0, qGreen(colour) / 255.0,
+                                         qBlue(colour) / 255.0);
+        l.actor->GetProperty()->LightingOff();
+        l.actor->GetProperty()->SetAmbient(1.0);
+        l.actor->GetProperty()->SetDiffuse(0.0);
+        l.actor->GetProperty()->SetLineWidth(width);
+        l.actor->SetVisibility(false);
+        renderer->AddActor(l.actor);
+    };
+    setUpLines(d.cracks, kCrackColour, 3.0);
+    setUpLines(d.arrows, kArrowColour, 2.0);
+    d.arrowLabel->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    d.arrowLabel->GetPositionCoordinate()->SetValue(0.30, 0.03);
+    d.arrowLabel->GetTextProperty()->SetColor(qRed(kArrowColour) / 255.0,
+                                              qGreen(kArrowColour) / 255.0,
+                                              qBlue(kArrowColour) / 255.0);
+    d.arrowLabel->SetVisibility(false);
+    renderer->AddActor2D(d.arrowLabel);
+
     setBackground(d.backgroundColour);
 }
 
 AutomataLayer::~AutomataLayer() {
     Impl& d = *d_;
     d.renderer->RemoveActor(d.actor);
+    d.renderer->RemoveActor(d.arrows.actor);
+    d.renderer->RemoveActor(d.cracks.actor);
     for (vtkProp* p : {static_cast<vtkProp*>(d.bar), static_cast<vtkProp*>(d.timeLabel),
-                       static_cast<vtkProp*>(d.scaleActor), static_cast<vtkProp*>(d.scaleLabel)})
+                       static_cast<vtkProp*>(d.scaleActor), static_cast<vtkProp*>(d.scaleLabel),
+                       static_cast<vtkProp*>(d.arrowLabel)})
         d.renderer->RemoveActor2D(p);
 }
 
@@ -316,7 +382,88 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
     if (!s.isAvailable(f)) d.timeText += QString("   (%1: not in this scene)").arg(info.label);
     if (!d.caption.isEmpty()) d.timeText = d.caption;
     d.timeLabel->SetInput(d.timeText.toUtf8().constData());
+    updateOverlays(s);
 }
+
+void AutomataLayer::updateOverlays(const Snapshot& s) {
+    Impl& d = *d_;
+    const std::size_t n = s.automata();
+
+    // Cracks: the snapshot's segments as they are.
+    const std::size_t cracks = d.showCracks ? s.crackCount() : 0;
+    if (float* p = d.cracks.resize(static_cast<vtkIdType>(cracks))) {
+        for (std::size_t k = 0; k < cracks; ++k) {
+            const float* c = s.cracks.data() + 4 * k;
+            float* q = p + 6 * k;
+            q[0] = c[0]; q[1] = c[1]; q[2] = kOverlayZ;
+            q[3] = c[2]; q[4] = c[3]; q[5] = kOverlayZ;
+        }
+    }
+    d.cracks.modified();
+    d.crackCount = cracks;
+    d.cracks.actor->SetVisibility(cracks > 0);
+
+    // Arrows: shaft and two barbs (3 segments) from every stride-th automaton's centre.
+    const bool haveV = s.hasField(Field::VelocityX) && s.hasField(Field::VelocityY) &&
+                       s.isAvailable(Field::VelocityX) && n > 0;
+    double vmax = 0.0;
+    if (d.showArrows && haveV) {
+        const auto& vx = s.field(Field::VelocityX);
+        const auto& vy = s.field(Field::VelocityY);
+        for (std::size_t k = 0; k < n; ++k)
+            vmax = std::max(vmax, std::hypot(double(vx[k]), double(vy[k])));
+    }
+    const bool show = d.showArrows && haveV && vmax > 0.0;
+    const std::size_t stride = (n + kMaxArrows - 1) / kMaxArrows;
+    const std::size_t count = show ? (n + stride - 1) / stride : 0;
+    const double extent = std::max(d.bounds[1] - d.bounds[0], d.bounds[3] - d.bounds[2]);
+    d.arrowLength = std::max(6.0 * d.minRadius, 0.05 * extent);
+    d.arrowSpeed = vmax;
+    if (float* p = d.arrows.resize(static_cast<vtkIdType>(3 * count))) {
+        const auto& vx = s.field(Field::VelocityX);
+        const auto& vy = s.field(Field::VelocityY);
+        const double perSpeed = d.arrowLength / vmax;
+        constexpr double kBarb = 0.3, kCos = 0.9063, kSin = 0.4226; // barbs at 25 degrees
+        for (std::size_t a = 0; a < count; ++a) {
+            const std::size_t k = a * stride;
+            const double x0 = s.x[k], y0 = s.y[k];
+            const double ux = vx[k] * perSpeed, uy = vy[k] * perSpeed;
+            const double x1 = x0 + ux, y1 = y0 + uy;
+            // Barbs: the reversed shaft direction rotated by +-25 degrees, kBarb of its length.
+            const double bx = -kBarb * ux, by = -kBarb * uy;
+            const double lx = x1 + kCos * bx - kSin * by, ly = y1 + kSin * bx + kCos * by;
+            const double rx = x1 + kCos * bx + kSin * by, ry = y1 - kSin * bx + kCos * by;
+            const double pts[6][2] = {{x0, y0}, {x1, y1}, {x1, y1}, {lx, ly}, {x1, y1}, {rx, ry}};
+            float* q = p + 18 * a;
+            for (int m = 0; m < 6; ++m) {
+                q[3 * m] = static_cast<float>(pts[m][0]);
+                q[3 * m + 1] = static_cast<float>(pts[m][1]);
+                q[3 * m + 2] = kOverlayZ;
+            }
+        }
+    }
+    d.arrows.modified();
+    d.arrowCount = count;
+    d.arrows.actor->SetVisibility(count > 0);
+    d.arrowLegend = show ? QString("velocity arrows: %1 = %2 m/s%3")
+                               .arg(formatLength(d.arrowLength))
+                               .arg(vmax, 0, 'g', 3)
+                               .arg(stride > 1 ? QString(", 1 automaton in %1").arg(stride)
+                                               : QString())
+                         : QString();
+    d.arrowLabel->SetInput(d.arrowLegend.toUtf8().constData());
+    d.arrowLabel->SetVisibility(show);
+}
+
+void AutomataLayer::setShowArrows(bool on) { d_->showArrows = on; }
+void AutomataLayer::setShowCracks(bool on) { d_->showCracks = on; }
+bool AutomataLayer::showArrows() const { return d_->showArrows; }
+bool AutomataLayer::showCracks() const { return d_->showCracks; }
+std::size_t AutomataLayer::arrowCount() const { return d_->arrowCount; }
+std::size_t AutomataLayer::crackCount() const { return d_->crackCount; }
+double AutomataLayer::arrowFullLength() const { return d_->arrowLength; }
+double AutomataLayer::arrowMaxSpeed() const { return d_->arrowSpeed; }
+QString AutomataLayer::arrowLegend() const { return d_->arrowLegend; }
 
 QString AutomataLayer::barTitle() const {
     const FieldInfo& info = fieldInfo(d_->field);
@@ -359,6 +506,7 @@ void AutomataLayer::updateAnnotations(int w, int h) {
     const int font = std::max(12, std::min(w, h) / 30);
     d.timeLabel->GetTextProperty()->SetFontSize(font);
     d.scaleLabel->GetTextProperty()->SetFontSize(std::max(11, font - 2));
+    d.arrowLabel->GetTextProperty()->SetFontSize(std::max(10, font - 3));
     d.bar->GetTitleTextProperty()->SetFontSize(std::max(11, font - 3));
     d.bar->GetLabelTextProperty()->SetFontSize(std::max(10, font - 4));
     d.bar->GetTitleTextProperty()->SetColor(0.95, 0.95, 0.95);

@@ -7,6 +7,12 @@
 // The VTK arrays are made once and updated in place on every snapshot (same arrays, Modified());
 // only a change in the automaton count resizes them.
 //
+// Two optional overlays, drawn as lines in world coordinates just above the discs and updated in
+// place with the discs: velocity arrows (from the centres of at most kMaxArrows automata, every
+// ceil(n / kMaxArrows)-th one so the choice is the same on every snapshot; the fastest automaton's
+// arrow is arrowFullLength() long and the others in proportion to their speed; a legend states
+// the scale) and cracks (Snapshot::cracks, the faces of the broken lattice pairs, in kCrackColour).
+//
 // One layer belongs to one render window: 2D actors shared between windows corrupt their layout,
 // so the live view and the offscreen exporter each make their own. Values are SI; the layer picks
 // a readable unit for display (MPa or GPa for a stress, mm for the scale bar) and says which.
@@ -15,6 +21,7 @@
 #include "mca/Snapshot.hpp"
 
 #include <QColor>
+#include <QRgb>
 #include <QPointF>
 #include <QString>
 
@@ -45,6 +52,10 @@ QString formatLength(double metres);
 
 class AutomataLayer {
 public:
+    static constexpr std::size_t kMaxArrows = 3000;
+    static constexpr QRgb kArrowColour = 0xff33ff33; // bright green: in neither colour map
+    static constexpr QRgb kCrackColour = 0xffffff00; // yellow
+
     // Adds the layer's actors to `renderer` (which the caller keeps alive longer than the layer).
     explicit AutomataLayer(vtkRenderer* renderer);
     ~AutomataLayer();
@@ -74,10 +85,22 @@ public:
     QString timeText() const;
     // Text shown instead of the time and step ("" shows them again), e.g. "Scene preview: ...".
     void setCaption(const QString& caption);
+    // Overlays; take effect at the next setSnapshot. Arrows need the VelocityX and VelocityY
+    // fields in the snapshot, cracks its crack segments (FieldMask::withCracks).
+    void setShowArrows(bool on);
+    void setShowCracks(bool on);
+    bool showArrows() const;
+    bool showCracks() const;
+    std::size_t arrowCount() const;  // arrows drawn now
+    std::size_t crackCount() const;  // crack segments drawn now
+    double arrowFullLength() const;  // m: the length of the fastest automaton's arrow
+    double arrowMaxSpeed() const;    // m/s: that automaton's speed
+    QString arrowLegend() const;     // "arrows: 1.2 mm = 350 m/s" ("" when not shown)
     void setBackground(const QColor& c);
     QColor background() const;
 
 private:
+    void updateOverlays(const Snapshot& s);
     struct Impl;
     std::unique_ptr<Impl> d_;
 };

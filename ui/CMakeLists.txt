@@ -20,6 +20,7 @@ add_library(mca_ui STATIC
   AutomataLayer.cpp
   OffscreenRenderer.cpp
   OffscreenExport.cpp
+  SequenceExport.cpp
   SceneTypes.cpp
   SceneDocument.cpp
   ScenePanel.cpp

@@ -7,6 +7,7 @@
 #include "MaterialEditor.hpp"
 #include "OffscreenExport.hpp"
 #include "OffscreenRenderer.hpp"
+#include "SequenceExport.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
 #include "SceneDocument.hpp"
@@ -19,12 +20,14 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QInputDialog>
 #include <QLocale>
 #include <QMenuBar>
+#include <QProgressDialog>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
@@ -103,6 +106,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     });
     connect(run_, &RunController::runEnded, this, &MainWindow::onRunEnded);
     connect(view_, &ViewPanel::fieldChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
+    connect(view_, &ViewPanel::fieldMaskChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
 
     preview_ = std::make_unique<Snapshot>();
     previewTimer_.setSingleShot(true);
@@ -146,6 +150,8 @@ void MainWindow::buildActions() {
     make("save", tr("&Save scene"), QKeySequence::Save, &MainWindow::save);
     make("saveAs", tr("Save scene &as..."), QKeySequence::SaveAs, &MainWindow::saveAsDialog);
     make("exportImage", tr("Export &image..."), QKeySequence(), &MainWindow::exportImageDialog);
+    make("exportSequence", tr("Export image se&quence..."), QKeySequence(),
+         &MainWindow::exportSequenceDialog);
     make("exportSeries", tr("Export time &series (CSV)..."), QKeySequence(),
          &MainWindow::exportSeriesDialog);
     make("exportField", tr("Export &field snapshot (CSV)..."), QKeySequence(),
@@ -176,6 +182,7 @@ void MainWindow::buildMenus() {
     file->addAction(action("saveAs"));
     file->addSeparator();
     file->addAction(action("exportImage"));
+    file->addAction(action("exportSequence"));
     file->addAction(action("exportSeries"));
     file->addAction(action("exportField"));
     file->addSeparator();
@@ -392,6 +399,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
         return;
     }
     writeSettings();
+    if (sequence_) sequence_->cancel(); // stops its solver thread
     view_->clear();
     run_->discard(); // stops the solver and joins its thread before the window goes
     e->accept();
@@ -509,6 +517,7 @@ bool MainWindow::exportImage(const QString& path, QSize size, QString* error) {
         return false;
     }
     if (!exporter_) exporter_ = std::make_unique<OffscreenRenderer>();
+    exporter_->setOverlays(view_->arrowsShown(), view_->cracksShown());
     const QImage image = exporter_->render(*s, view_->field(), view_->range(), size);
     // Replacing a file was confirmed by the save dialog (or is the caller's decision).
     return writePngAtomically(image, path, true, error);
@@ -544,6 +553,98 @@ void MainWindow::exportImageDialog() {
     exportSize_ = text;
     if (!exportImage(path, *size, &error)) return showError(tr("Cannot export the image"), error);
     statusBar()->showMessage(tr("Wrote %1").arg(path));
+}
+
+bool MainWindow::exportSequence(const QString& dir, double every, QSize size, bool overwrite,
+                                QString* error) {
+    if (sequence_ && sequence_->running()) {
+        if (error) *error = tr("an image sequence is being exported already");
+        return false;
+    }
+    if (!doc_->isValid()) {
+        if (error) *error = doc_->errorMessage();
+        return false;
+    }
+    SequenceOptions o;
+    o.dir = dir;
+    o.every = every;
+    o.field = view_->field();
+    o.range = view_->range();
+    o.size = size;
+    o.overwrite = overwrite;
+    o.arrows = view_->arrowsShown();
+    o.cracks = view_->cracksShown();
+    o.niceness = solverNiceness_;
+    o.threads = solverThreads();
+    sequence_.reset(); // a finished one
+    auto job = std::make_unique<SequenceExporter>(*doc_->scene(), o);
+    if (!job->start(error)) return false;
+    sequence_ = std::move(job);
+    auto* progress = new QProgressDialog(tr("Exporting the image sequence to %1...").arg(dir),
+                                         tr("Cancel"), 0, sequence_->framesTotal(), this);
+    progress->setObjectName("sequenceProgress");
+    progress->setWindowTitle(tr("Export image sequence"));
+    progress->setWindowModality(Qt::NonModal);
+    progress->setAutoClose(false);
+    progress->setAutoReset(false);
+    progress->setMinimumDuration(0);
+    progress->setAttribute(Qt::WA_DeleteOnClose);
+    SequenceExporter* seq = sequence_.get();
+    connect(progress, &QProgressDialog::canceled, seq, &SequenceExporter::cancel);
+    connect(seq, &SequenceExporter::progress, progress, [progress](int written, int total) {
+        progress->setMaximum(total);
+        progress->setValue(written);
+    });
+    connect(seq, &SequenceExporter::finished, progress,
+            [this, progress, dir, seq](SequenceExporter::Outcome outcome, const QString& message) {
+                progress->close();
+                const QString done = tr("Wrote %1 frames to %2").arg(seq->framesWritten()).arg(dir);
+                switch (outcome) {
+                case SequenceExporter::Outcome::Written: statusBar()->showMessage(done); break;
+                case SequenceExporter::Outcome::Cancelled:
+                    statusBar()->showMessage(tr("Image sequence cancelled: %1").arg(message));
+                    break;
+                case SequenceExporter::Outcome::Unstable:
+                    statusBar()->showMessage(done + tr("; the run became unstable"));
+                    showError(tr("The run became unstable"), message);
+                    break;
+                case SequenceExporter::Outcome::Failed:
+                    showError(tr("Cannot export the image sequence"), message);
+                    break;
+                }
+            });
+    progress->show();
+    return true;
+}
+
+void MainWindow::exportSequenceDialog() {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Export image sequence into"),
+                                                          lastDirectory());
+    if (dir.isEmpty()) return;
+    const double end = doc_->isValid() ? doc_->scene()->solver.endTime : 0.0;
+    bool ok = false;
+    const double everyUs = QInputDialog::getDouble(
+        this, tr("Image sequence"), tr("Simulated time between frames, \u00b5s:"),
+        end > 0 ? end * 1e6 / 20 : 1.0, 1e-6, std::max(end * 1e6, 1e-6), 6, &ok);
+    if (!ok) return;
+    const QString text = QInputDialog::getText(this, tr("Image size"),
+                                               tr("Width x height in pixels:"), QLineEdit::Normal,
+                                               exportSize_, &ok);
+    if (!ok) return;
+    QString error;
+    const auto size = parseImageSize(text, &error);
+    if (!size) return showError(tr("Cannot export the image sequence"), error);
+    exportSize_ = text;
+    bool overwrite = false;
+    if (!QDir(dir).isEmpty()) {
+        if (asker_(tr("Export image sequence"),
+                   tr("%1 is not empty. Replace the frames in it?").arg(dir),
+                   QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Cancel) != QMessageBox::Yes)
+            return;
+        overwrite = true;
+    }
+    if (!exportSequence(dir, everyUs * 1e-6, *size, overwrite, &error))
+        showError(tr("Cannot export the image sequence"), error);
 }
 
 void MainWindow::exportSeriesDialog() {

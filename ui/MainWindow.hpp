@@ -41,6 +41,7 @@ class RunPanel;
 class ViewPanel;
 class LivePlot;
 class OffscreenRenderer;
+class SequenceExporter;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -63,6 +64,15 @@ public:
     bool exportImage(const QString& path, QSize size, QString* error = nullptr);
     bool exportSeriesCsv(const QString& path, QString* error = nullptr);
     bool exportFieldCsv(const QString& path, QString* error = nullptr);
+    // Starts writing DIR/frame-0000.png, ... of a new run of the current scene at t = 0, every,
+    // 2 every, ... (SequenceExporter, in the background: its own solver thread; the frames are
+    // rendered between events), coloured and overlaid as the view is, with a progress dialog that
+    // can cancel it. False with the reason when it cannot start (invalid scene, a non-empty
+    // folder without `overwrite`, one already running).
+    bool exportSequence(const QString& dir, double every, QSize size, bool overwrite = false,
+                        QString* error = nullptr);
+    // The sequence export in progress or last finished (null before the first).
+    SequenceExporter* sequenceExporter() const { return sequence_.get(); }
 
     bool hasUnsavedResults() const;
 
@@ -98,7 +108,8 @@ public:
     // The renderer of the last image export (null before the first), to locate what it drew.
     const OffscreenRenderer* imageExporter() const { return exporter_.get(); }
     // The window's actions by object name: "run", "pause", "resume", "step", "stop", "reset",
-    // "new", "open", "save", "saveAs", "exportImage", "exportSeries", "exportField", "undo", "redo".
+    // "new", "open", "save", "saveAs", "exportImage", "exportSequence", "exportSeries", "exportField",
+    // "undo", "redo".
     QAction* action(const QString& name) const;
 
     using Asker = std::function<QMessageBox::StandardButton(
@@ -125,6 +136,7 @@ private:
     void exportImageDialog();
     void exportSeriesDialog();
     void exportFieldDialog();
+    void exportSequenceDialog();
     // True when it is fine to throw away the scene edits / the run's results.
     bool okToDiscardEdits();
     bool okToDiscardResults(const QString& what);
@@ -144,6 +156,7 @@ private:
     LivePlot* plot_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     std::unique_ptr<OffscreenRenderer> exporter_;
+    std::unique_ptr<SequenceExporter> sequence_;
     Asker asker_;
     int solverNiceness_ = kSolverNiceness;
     bool resultsSaved_ = true; // the current run's series has been exported after it ended

@@ -3,6 +3,7 @@
 
 #include "GraphicsSetup.hpp"
 #include "OffscreenRenderer.hpp"
+#include "SequenceExport.hpp"
 
 #include "mca/SceneIO.hpp"
 #include "mca/SolverRunner.hpp"
@@ -33,9 +34,75 @@ std::optional<QSize> parseImageSize(const QString& text, QString* error) {
     return QSize(w, h);
 }
 
+namespace {
+
+int runSequence(const OffscreenExportOptions& o, QTextStream& err) {
+    if (!o.imagePath.isEmpty() || o.atTime) {
+        err << "--export-sequence: give either it or --export-image (with --at-time), not both\n";
+        return kExitInvalid;
+    }
+    if (!o.every) {
+        err << "--export-sequence: needs --every T (the simulated time between frames, s)\n";
+        return kExitInvalid;
+    }
+    const auto field = fieldFromName(o.field.toStdString());
+    if (!field) {
+        err << "--field " << o.field << ": unknown field; allowed: "
+            << QString::fromStdString(fieldNameList()) << "\n";
+        return kExitInvalid;
+    }
+    SceneDesc scene;
+    try {
+        std::vector<std::string> overrides;
+        for (const QString& s : o.overrides) overrides.push_back(s.toStdString());
+        scene = loadScene(o.scenePath.toStdString(), overrides);
+    } catch (const SceneError& e) {
+        err << e.what() << "\n";
+        return kExitInvalid;
+    }
+    const double end = scene.solver.endTime;
+    if (!(*o.every > 0.0 && *o.every <= end)) {
+        err << "--every " << *o.every << ": out of range; allowed 0 < T <= " << end
+            << " s (the scene's solver.end_time)\n";
+        return kExitInvalid;
+    }
+    // Refused before the display check and the run, like an existing --export-image.
+    const QFileInfo dir(o.sequenceDir);
+    if (dir.exists() && !o.overwrite &&
+        (!dir.isDir() || !QDir(o.sequenceDir).isEmpty(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden))) {
+        err << "--export-sequence " << o.sequenceDir
+            << (dir.isDir() ? ": the folder exists and is not empty; pass --overwrite to replace "
+                              "its frames, or choose another folder\n"
+                            : ": exists and is not a folder\n");
+        return kExitInvalid;
+    }
+    QString why;
+    if (!haveXDisplay(&why)) {
+        err << why << "\n";
+        return kExitNoDisplay;
+    }
+    SequenceOptions so;
+    so.dir = o.sequenceDir;
+    so.every = *o.every;
+    so.field = *field;
+    so.size = o.size;
+    so.overwrite = o.overwrite;
+    so.arrows = o.arrows;
+    so.cracks = o.cracks;
+    return runSequenceExport(scene, so, err);
+}
+
+} // namespace
+
 int runOffscreenExport(const OffscreenExportOptions& o, QTextStream& err) {
+    if (!o.sequenceDir.isEmpty()) return runSequence(o, err);
+    if (o.every) {
+        err << "--every: only with --export-sequence DIR\n";
+        return kExitInvalid;
+    }
     if (o.imagePath.isEmpty()) {
-        err << "--export-image: required with --offscreen (the PNG file to write)\n";
+        err << "--export-image: required with --offscreen (the PNG file to write), or "
+               "--export-sequence DIR --every T\n";
         return kExitInvalid;
     }
     if (QFileInfo::exists(o.imagePath) && !o.overwrite) {
@@ -79,7 +146,8 @@ int runOffscreenExport(const OffscreenExportOptions& o, QTextStream& err) {
     }
 
     RunnerOptions ro;
-    ro.fields = FieldMask::only(*field);
+    ro.fields = FieldMask::only(*field).withCracks(o.cracks);
+    if (o.arrows) ro.fields = ro.fields.with(Field::VelocityX).with(Field::VelocityY);
     ro.publishInterval = 0.5; // progress only; the picture is taken when the runner pauses
     ro.startPaused = at <= 0.0;
     if (at < endTime && at > 0.0) ro.pauseAtTime = at;
@@ -104,6 +172,7 @@ int runOffscreenExport(const OffscreenExportOptions& o, QTextStream& err) {
     }
 
     OffscreenRenderer renderer;
+    renderer.setOverlays(o.arrows, o.cracks);
     const QImage image = renderer.render(s, *field, ColourRange{}, o.size);
     QString error;
     if (!writePngAtomically(image, o.imagePath, o.overwrite, &error)) {

@@ -7,6 +7,10 @@
 // an existing output without --overwrite is refused here too); 3 the run became unstable before
 // the time (the picture of the last state is still written, the message says where and when);
 // 1 when there is no X display to render with.
+//
+// With `sequenceDir` set (--export-sequence DIR --every T) it writes the pictures of the run at
+// 0, T, 2T, ... instead (SequenceExport.hpp), with the same exit codes. `arrows` and `cracks`
+// draw the overlays of AutomataLayer in either picture.
 #pragma once
 
 #include <QSize>
@@ -26,6 +30,10 @@ struct OffscreenExportOptions {
     QSize size{1280, 720};
     bool overwrite = false;
     QStringList overrides;        // "path=value", as the CLI's --set
+    bool arrows = false;          // --arrows: velocity arrows
+    bool cracks = false;          // --cracks: the broken lattice pairs
+    QString sequenceDir;          // --export-sequence DIR
+    std::optional<double> every;  // --every T, s
 };
 
 // "1280x720" -> size; each side 16..16384 pixels. On error returns nullopt with the message.

@@ -35,6 +35,11 @@ OffscreenRenderer::~OffscreenRenderer() {
 
 const AutomataLayer& OffscreenRenderer::layer() const { return *d_->layer; }
 
+void OffscreenRenderer::setOverlays(bool arrows, bool cracks) {
+    d_->layer->setShowArrows(arrows);
+    d_->layer->setShowCracks(cracks);
+}
+
 QImage OffscreenRenderer::render(const Snapshot& s, Field f, const ColourRange& range, QSize size) {
     const int w = std::max(1, size.width()), h = std::max(1, size.height());
     d_->size = QSize(w, h);

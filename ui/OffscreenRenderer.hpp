@@ -30,6 +30,9 @@ public:
     // Renders `s` coloured by `f`, fitted to the picture, with scalar bar, time and scale bar.
     QImage render(const Snapshot& s, Field f, const ColourRange& range, QSize size);
 
+    // The overlays (AutomataLayer::setShowArrows, setShowCracks) of the next renders.
+    void setOverlays(bool arrows, bool cracks);
+
     // Where world point (x, y), m, lies in the last picture (pixels, top-left origin).
     QPointF worldToPixel(double x, double y) const;
     const AutomataLayer& layer() const;

@@ -66,6 +66,25 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     fit->setToolTip(tr("Show every automaton, and follow them"));
     connect(fit, &QPushButton::clicked, this, &ViewPanel::fitToAutomata);
     controls->addWidget(fit);
+    arrows_ = new QCheckBox(tr("Velocity arrows"), this);
+    arrows_->setObjectName("showArrows");
+    arrows_->setToolTip(tr("Arrows from the automata's centres, the longest for the fastest "
+                           "(at most %1 arrows; the legend gives the scale)")
+                            .arg(AutomataLayer::kMaxArrows));
+    connect(arrows_, &QCheckBox::toggled, this, [this](bool on) {
+        layer_->setShowArrows(on);
+        renderNow();
+    });
+    cracks_ = new QCheckBox(tr("Cracks"), this);
+    cracks_->setObjectName("showCracks");
+    cracks_->setToolTip(tr("The faces of the broken lattice pairs, in yellow"));
+    connect(cracks_, &QCheckBox::toggled, this, [this](bool on) {
+        layer_->setShowCracks(on);
+        emit fieldMaskChanged(); // the next snapshots carry the cracks
+        renderNow();
+    });
+    controls->addWidget(arrows_);
+    controls->addWidget(cracks_);
     controls->addStretch(1);
     layout->addLayout(controls);
 
@@ -139,7 +158,12 @@ ColourRange ViewPanel::range() const {
     return r;
 }
 
-FieldMask ViewPanel::fieldMask() const { return FieldMask::all(); }
+FieldMask ViewPanel::fieldMask() const { return FieldMask::all().withCracks(cracks_->isChecked()); }
+
+bool ViewPanel::arrowsShown() const { return arrows_->isChecked(); }
+bool ViewPanel::cracksShown() const { return cracks_->isChecked(); }
+void ViewPanel::setShowArrows(bool on) { arrows_->setChecked(on); }
+void ViewPanel::setShowCracks(bool on) { cracks_->setChecked(on); }
 
 void ViewPanel::showSnapshot(const Snapshot* s) {
     snapshot_ = s;

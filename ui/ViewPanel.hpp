@@ -17,8 +17,11 @@
 // The panel keeps a pointer to the snapshot last shown (RunController's, valid until its next
 // tick); clear() must be called before that run is discarded.
 //
+// Two overlays can be switched on: velocity arrows and the cracks (broken lattice pairs), see
+// AutomataLayer. Cracks are asked of the solver only while shown (fieldMask()).
+//
 // Object names: "fieldCombo", "autoRange", "rangeMin", "rangeMax", "fitView", "hoverReadout",
-// "vtkView".
+// "vtkView", "showArrows", "showCracks".
 #pragma once
 
 #include "AutomataLayer.hpp"
@@ -55,9 +58,14 @@ public:
     const AutomataLayer& layer() const { return *layer_; }
     Field field() const { return field_; }
     void setField(Field f);
+    bool arrowsShown() const;
+    bool cracksShown() const;
+    void setShowArrows(bool on);
+    void setShowCracks(bool on);
     ColourRange range() const;
     // The fields the live view asks the solver for: all of them, since the readout shows every
-    // field of the automaton under the pointer (copying them costs far less than a frame).
+    // field of the automaton under the pointer (copying them costs far less than a frame), and
+    // the cracks while they are shown.
     FieldMask fieldMask() const;
 
     void showSnapshot(const Snapshot* s);
@@ -73,6 +81,7 @@ public:
 
 signals:
     void fieldChanged(mca::Field f);
+    void fieldMaskChanged(); // fieldMask() changed (the cracks were switched on or off)
 
 private:
     void hover(double x, double y);
@@ -88,6 +97,8 @@ private:
     QLineEdit* min_ = nullptr;
     QLineEdit* max_ = nullptr;
     QLabel* unit_ = nullptr;
+    QCheckBox* arrows_ = nullptr;
+    QCheckBox* cracks_ = nullptr;
     QLabel* readout_ = nullptr;
     const Snapshot* snapshot_ = nullptr;
     Field field_ = Field::Pressure;

@@ -538,19 +538,29 @@ bool MainWindow::exportFieldCsv(const QString& path, QString* error) {
     return writeFieldCsv(*s, path, error);
 }
 
-void MainWindow::exportImageDialog() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export image"), lastDirectory(),
-                                                      tr("PNG images (*.png)"));
-    if (path.isEmpty()) return;
+std::optional<QSize> MainWindow::askImageSize(const QString& failure) {
     bool ok = false;
     const QString text = QInputDialog::getText(this, tr("Image size"),
                                                tr("Width x height in pixels:"), QLineEdit::Normal,
                                                exportSize_, &ok);
-    if (!ok) return;
+    if (!ok) return std::nullopt;
     QString error;
     const auto size = parseImageSize(text, &error);
-    if (!size) return showError(tr("Cannot export the image"), error);
+    if (!size) {
+        showError(failure, error);
+        return std::nullopt;
+    }
     exportSize_ = text;
+    return size;
+}
+
+void MainWindow::exportImageDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export image"), lastDirectory(),
+                                                      tr("PNG images (*.png)"));
+    if (path.isEmpty()) return;
+    const auto size = askImageSize(tr("Cannot export the image"));
+    if (!size) return;
+    QString error;
     if (!exportImage(path, *size, &error)) return showError(tr("Cannot export the image"), error);
     statusBar()->showMessage(tr("Wrote %1").arg(path));
 }
@@ -627,14 +637,8 @@ void MainWindow::exportSequenceDialog() {
         this, tr("Image sequence"), tr("Simulated time between frames, \u00b5s:"),
         end > 0 ? end * 1e6 / 20 : 1.0, 1e-6, std::max(end * 1e6, 1e-6), 6, &ok);
     if (!ok) return;
-    const QString text = QInputDialog::getText(this, tr("Image size"),
-                                               tr("Width x height in pixels:"), QLineEdit::Normal,
-                                               exportSize_, &ok);
-    if (!ok) return;
-    QString error;
-    const auto size = parseImageSize(text, &error);
-    if (!size) return showError(tr("Cannot export the image sequence"), error);
-    exportSize_ = text;
+    const auto size = askImageSize(tr("Cannot export the image sequence"));
+    if (!size) return;
     bool overwrite = false;
     if (!QDir(dir).isEmpty()) {
         if (asker_(tr("Export image sequence"),
@@ -643,6 +647,7 @@ void MainWindow::exportSequenceDialog() {
             return;
         overwrite = true;
     }
+    QString error;
     if (!exportSequence(dir, everyUs * 1e-6, *size, overwrite, &error))
         showError(tr("Cannot export the image sequence"), error);
 }

@@ -134,6 +134,8 @@ private:
     bool save();
     bool saveAsDialog();
     void exportImageDialog();
+    // Asks for WIDTHxHEIGHT (remembered); an invalid answer shows `failure` with the reason.
+    std::optional<QSize> askImageSize(const QString& failure);
     void exportSeriesDialog();
     void exportFieldDialog();
     void exportSequenceDialog();

@@ -36,6 +36,26 @@ std::optional<QSize> parseImageSize(const QString& text, QString* error) {
 
 namespace {
 
+// The --field and the scene (with --set) of an export; false after writing the message.
+bool loadFieldAndScene(const OffscreenExportOptions& o, QTextStream& err, std::optional<Field>& field,
+                       SceneDesc& scene) {
+    field = fieldFromName(o.field.toStdString());
+    if (!field) {
+        err << "--field " << o.field << ": unknown field; allowed: "
+            << QString::fromStdString(fieldNameList()) << "\n";
+        return false;
+    }
+    try {
+        std::vector<std::string> overrides;
+        for (const QString& s : o.overrides) overrides.push_back(s.toStdString());
+        scene = loadScene(o.scenePath.toStdString(), overrides);
+    } catch (const SceneError& e) {
+        err << e.what() << "\n";
+        return false;
+    }
+    return true;
+}
+
 int runSequence(const OffscreenExportOptions& o, QTextStream& err) {
     if (!o.imagePath.isEmpty() || o.atTime) {
         err << "--export-sequence: give either it or --export-image (with --at-time), not both\n";
@@ -45,21 +65,9 @@ int runSequence(const OffscreenExportOptions& o, QTextStream& err) {
         err << "--export-sequence: needs --every T (the simulated time between frames, s)\n";
         return kExitInvalid;
     }
-    const auto field = fieldFromName(o.field.toStdString());
-    if (!field) {
-        err << "--field " << o.field << ": unknown field; allowed: "
-            << QString::fromStdString(fieldNameList()) << "\n";
-        return kExitInvalid;
-    }
+    std::optional<Field> field;
     SceneDesc scene;
-    try {
-        std::vector<std::string> overrides;
-        for (const QString& s : o.overrides) overrides.push_back(s.toStdString());
-        scene = loadScene(o.scenePath.toStdString(), overrides);
-    } catch (const SceneError& e) {
-        err << e.what() << "\n";
-        return kExitInvalid;
-    }
+    if (!loadFieldAndScene(o, err, field, scene)) return kExitInvalid;
     const double end = scene.solver.endTime;
     if (!(*o.every > 0.0 && *o.every <= end)) {
         err << "--every " << *o.every << ": out of range; allowed 0 < T <= " << end
@@ -116,22 +124,9 @@ int runOffscreenExport(const OffscreenExportOptions& o, QTextStream& err) {
             << " does not exist\n";
         return kExitInvalid;
     }
-    const auto field = fieldFromName(o.field.toStdString());
-    if (!field) {
-        err << "--field " << o.field << ": unknown field; allowed: "
-            << QString::fromStdString(fieldNameList()) << "\n";
-        return kExitInvalid;
-    }
-
+    std::optional<Field> field;
     SceneDesc scene;
-    try {
-        std::vector<std::string> overrides;
-        for (const QString& s : o.overrides) overrides.push_back(s.toStdString());
-        scene = loadScene(o.scenePath.toStdString(), overrides);
-    } catch (const SceneError& e) {
-        err << e.what() << "\n";
-        return kExitInvalid;
-    }
+    if (!loadFieldAndScene(o, err, field, scene)) return kExitInvalid;
     const double endTime = scene.solver.endTime;
     const double at = o.atTime.value_or(endTime);
     if (!(at >= 0.0 && at <= endTime)) {

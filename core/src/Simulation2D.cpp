@@ -574,20 +574,15 @@ void Simulation::stagePairTrialStress() {
             }
             const double nx = p.nx[k], ny = p.ny[k];
             const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
-            if (std::isnan(a.exx[i])) {
-                p.hgI[k] = 0.0;
-            } else {
-                const double e = p.qi[k] / p.q0i[k] - 1.0;
-                const double fitted = gx * a.exx[i] + gy * a.eyy[i] + gxy * a.exy[i];
-                p.hgI[k] = h * a.tangentK[i] * (e - fitted);
-            }
-            if (std::isnan(a.exx[j])) {
-                p.hgJ[k] = 0.0;
-            } else {
-                const double e = p.qj[k] / p.q0j[k] - 1.0;
-                const double fitted = gx * a.exx[j] + gy * a.eyy[j] + gxy * a.exy[j];
-                p.hgJ[k] = h * a.tangentK[j] * (e - fitted);
-            }
+            // h K' (eps - n.E.n) of the side of automaton id with central strain e (0 without a
+            // fit).
+            auto side = [&](std::int32_t id, double e) {
+                if (std::isnan(a.exx[id])) return 0.0;
+                const double fitted = gx * a.exx[id] + gy * a.eyy[id] + gxy * a.exy[id];
+                return h * a.tangentK[id] * (e - fitted);
+            };
+            p.hgI[k] = side(i, p.qi[k] / p.q0i[k] - 1.0);
+            p.hgJ[k] = side(j, p.qj[k] / p.q0j[k] - 1.0);
         }
     });
 }

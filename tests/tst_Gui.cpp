@@ -113,6 +113,7 @@ private slots:
     void exportCsvReadsBack();
     void hoverShowsTheAutomaton();
     void materialEditorEditsAndPlots();
+    void materialEditorFractureAndScatter();
     void saveOpenAndRecentFiles();
     void closeDuringRunStopsTheSolver();
     void eventLoopStaysResponsiveWhileRunning();
@@ -495,6 +496,50 @@ void tst_Gui::materialEditorEditsAndPlots() {
     QVERIFY(doc->value("materials.steel").is_null());
     QVERIFY(doc->isValid());
     QCOMPARE(edit("material.density")->text(), QString("7850"));
+}
+
+// The fracture thresholds and the strength scatter are edited like the rest; the scatter chart
+// plots the density of xi: uniform +-0.2 is 2.5 on [0.8, 1.2] and 0 outside; a normal of CV 0.1
+// peaks at 1/(0.1 sqrt(2 pi)) = 3.99. Setting only the width keeps the preset's distribution; an
+// out-of-range width is marked and blocks the run.
+void tst_Gui::materialEditorFractureAndScatter() {
+    MaterialEditor* m = window_->materialEditor();
+    SceneDocument* doc = window_->document();
+    QCOMPARE(m->materialName(), QString("steel"));
+    type("material.tensile_strength", "3"); // GPa
+    QCOMPARE(doc->value("materials.steel.tensile_strength").get<double>(), 3e9);
+    type("material.failure_strain", "0.8");
+    QCOMPARE(doc->scene()->materials.at("steel").failureStrain, 0.8);
+
+    QCOMPARE(m->scatterDistribution(), QString("none"));
+    type("material.scatter.distribution", "uniform");
+    type("material.scatter.width", "0.2");
+    QCOMPARE(QString::fromStdString(doc->value("materials.steel.scatter.distribution").get<std::string>()),
+             QString("uniform"));
+    QCOMPARE(doc->scene()->materials.at("steel").scatterWidth, 0.2);
+    QVERIFY(doc->isValid());
+    auto densityAt = [&](double x) {
+        double best = -1, y = 0;
+        for (const QPointF& p : m->scatterDensity())
+            if (best < 0 || std::abs(p.x() - x) < best) best = std::abs(p.x() - x), y = p.y();
+        return y;
+    };
+    QVERIFY(close(densityAt(1.0), 2.5, 1e-9) && close(densityAt(0.85), 2.5, 1e-9));
+    QCOMPARE(densityAt(0.7), 0.0);
+    QCOMPARE(densityAt(1.3), 0.0);
+    type("material.scatter.distribution", "normal");
+    type("material.scatter.width", "0.1");
+    QVERIFY(close(densityAt(1.0), 1.0 / (0.1 * std::sqrt(2.0 * M_PI)), 1e-3));
+
+    type("material.scatter.distribution", "uniform");
+    type("material.scatter.width", "1.5"); // uniform allows w < 1
+    auto* err = window_->findChild<QLabel*>("error:material.scatter.width");
+    QVERIFY(err);
+    QVERIFY2(!err->isHidden() && err->text().contains("scatter.width"), qPrintable(err->text()));
+    QVERIFY(!window_->action("run")->isEnabled());
+    QTest::mouseClick(window_->findChild<QPushButton*>("materialReset"), Qt::LeftButton);
+    QVERIFY(doc->isValid());
+    QCOMPARE(m->scatterDistribution(), QString("none"));
 }
 
 void tst_Gui::saveOpenAndRecentFiles() {

@@ -56,6 +56,16 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
             for (const Row& r : rows_) {
                 if (r.spec.path != key) continue;
                 const Json v = parseFieldText(r.spec, r.edit->text());
+                if (key.startsWith("scatter.") && !doc_->value(keyPath("scatter")).is_object()) {
+                    // A scene's scatter object replaces the preset's as a whole: start it from the
+                    // values shown, so that setting the width keeps the preset's distribution.
+                    Json scatter = {{"distribution", scatterDistribution().toStdString()},
+                                    {"width", scatterWidth()}};
+                    scatter[key.mid(8).toStdString()] = v;
+                    doc_->setValue(keyPath("scatter"), scatter,
+                                   tr("Set %1 of %2").arg(r.spec.label, materialName()));
+                    continue;
+                }
                 // An emptied field goes back to the preset's value (the override is removed).
                 doc_->setValue(keyPath(key), v,
                                tr("Set %1 of %2").arg(r.spec.label, materialName()));
@@ -104,6 +114,28 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
     view->setMinimumHeight(220);
     layout->addWidget(view, 1);
 
+    // The probability density of the strength multiplier xi.
+    scatterChart_ = new QChart;
+    scatterChart_->setTitle(tr("Strength scatter: density of xi"));
+    scatterChart_->setMargins(QMargins(2, 2, 2, 2));
+    scatterChart_->legend()->hide();
+    density_ = new QLineSeries;
+    scatterChart_->addSeries(density_);
+    scatterX_ = new QValueAxis;
+    scatterX_->setTitleText(tr("xi"));
+    scatterX_->setRange(0.0, 2.0);
+    scatterY_ = new QValueAxis;
+    scatterY_->setTitleText(tr("density"));
+    scatterChart_->addAxis(scatterX_, Qt::AlignBottom);
+    scatterChart_->addAxis(scatterY_, Qt::AlignLeft);
+    density_->attachAxis(scatterX_);
+    density_->attachAxis(scatterY_);
+    auto* scatterView = new QChartView(scatterChart_, this);
+    scatterView->setObjectName("scatterChart");
+    scatterView->setRenderHint(QPainter::Antialiasing);
+    scatterView->setMinimumHeight(160);
+    layout->addWidget(scatterView, 1);
+
     connect(doc_, &SceneDocument::changed, this, &MaterialEditor::refresh);
     refresh();
 }
@@ -126,7 +158,30 @@ double MaterialEditor::resolvedValue(const QString& key) const {
     if (key == "b") return m.b;
     if (key == "shear_modulus") return m.shearModulus;
     if (key == "yield_stress") return m.yieldStress;
+    if (key == "hardening_modulus") return m.hardeningModulus;
+    if (key == "tensile_strength") return m.tensileStrength;
+    if (key == "failure_strain") return m.failureStrain;
+    if (key == "compressive_strength") return m.compressiveStrength;
+    if (key == "scatter.width") return m.scatterWidth;
     return std::nan("");
+}
+
+QString MaterialEditor::scatterDistribution() const {
+    const Json v = doc_->value(keyPath("scatter.distribution"));
+    if (v.is_string()) return QString::fromStdString(v.get<std::string>());
+    if (doc_->value(keyPath("scatter")).is_object()) return "none"; // replaced as a whole
+    const auto& presets = materialPresets();
+    const auto it = presets.find(materialName().toStdString());
+    if (it == presets.end()) return "none";
+    static const char* names[] = {"none", "uniform", "normal", "weibull"};
+    return names[static_cast<int>(it->second.scatter)];
+}
+
+double MaterialEditor::scatterWidth() const {
+    const Json v = doc_->value(keyPath("scatter.width"));
+    if (v.is_number()) return v.get<double>();
+    if (doc_->value(keyPath("scatter")).is_object()) return 0.1; // the format's default
+    return resolvedValue("scatter.width");
 }
 
 void MaterialEditor::refresh() {
@@ -148,6 +203,8 @@ void MaterialEditor::refresh() {
         const Json own = doc_->value(keyPath(row.spec.path));
         QString text;
         if (!own.is_null()) text = fieldText(row.spec, own);
+        else if (row.spec.path == "scatter.distribution") text = scatterDistribution();
+        else if (row.spec.path == "scatter.width") text = fieldText(row.spec, Json(scatterWidth()));
         else if (const double v = resolvedValue(row.spec.path); std::isfinite(v))
             text = fieldText(row.spec, Json(v));
         if (parseFieldText(row.spec, row.edit->text()) != parseFieldText(row.spec, text))
@@ -167,9 +224,46 @@ void MaterialEditor::refresh() {
                                               : tr("Defined by the scene."));
     refreshing_ = false;
     updateChart();
+    updateScatterChart();
 }
 
 QList<QPointF> MaterialEditor::linearCurve() const { return linear_->points(); }
+QList<QPointF> MaterialEditor::scatterDensity() const { return density_->points(); }
+
+// PHYSICS.md 4.3's distributions of xi, as drawn by the scene builder: uniform on [1 - w, 1 + w],
+// normal with mean 1 and standard deviation w, Weibull of modulus m = w scaled to mean 1
+// (lambda = 1 / Gamma(1 + 1/m)); none: every xi is 1 (drawn as a narrow spike).
+void MaterialEditor::updateScatterChart() {
+    const QString kind = scatterDistribution();
+    const double w = scatterWidth();
+    QList<QPointF> pts;
+    constexpr int kPoints = 401;
+    auto pdf = [&](double x) {
+        if (kind == "uniform") return (w > 0 && std::abs(x - 1.0) <= w) ? 0.5 / w : 0.0;
+        if (kind == "normal")
+            return w > 0 ? std::exp(-0.5 * (x - 1.0) * (x - 1.0) / (w * w)) / (w * std::sqrt(2.0 * M_PI)) : 0.0;
+        if (kind == "weibull") {
+            if (!(w >= 1.0) || x <= 0.0) return 0.0;
+            const double lambda = 1.0 / std::tgamma(1.0 + 1.0 / w);
+            const double z = x / lambda;
+            return w / lambda * std::pow(z, w - 1.0) * std::exp(-std::pow(z, w));
+        }
+        return 0.0;
+    };
+    double top = 1.0;
+    if (kind == "none" || !std::isfinite(w)) {
+        pts = {{0.0, 0.0}, {0.995, 0.0}, {1.0, 1.0}, {1.005, 0.0}, {2.0, 0.0}};
+    } else {
+        for (int k = 0; k < kPoints; ++k) {
+            const double x = 2.0 * k / (kPoints - 1);
+            const double y = pdf(x);
+            pts.append({x, std::isfinite(y) ? y : 0.0});
+            top = std::max(top, pts.back().y());
+        }
+    }
+    density_->replace(pts);
+    scatterY_->setRange(0.0, top * 1.05);
+}
 QList<QPointF> MaterialEditor::adiabatCurve() const { return adiabat_->points(); }
 
 void MaterialEditor::updateChart() {

@@ -9,7 +9,8 @@
 // own message, as in the scene panel.
 //
 // Object names: the material chooser "materialName", each editor "material." + key (e.g.
-// "material.density"), its message "error:material." + key, the chart "pressureStrainChart".
+// "material.density"), its message "error:material." + key, the charts "pressureStrainChart" and
+// "scatterChart" (the density of the strength multiplier xi).
 #pragma once
 
 #include "SceneDocument.hpp"
@@ -38,6 +39,11 @@ public:
     // The plotted curves: pressure (Pa) at compression (-eps), for the linear law and the adiabat.
     QList<QPointF> linearCurve() const;
     QList<QPointF> adiabatCurve() const;
+    // The strength scatter as shown: the distribution's name, its width, and the plotted density
+    // of xi (points of xi in [0, 2]).
+    QString scatterDistribution() const;
+    double scatterWidth() const;
+    QList<QPointF> scatterDensity() const;
 
 private:
     struct Row {
@@ -47,6 +53,7 @@ private:
     };
     void refresh();
     void updateChart();
+    void updateScatterChart();
     QString keyPath(const QString& key) const;
 
     SceneDocument* doc_;
@@ -58,6 +65,10 @@ private:
     QLineSeries* adiabat_ = nullptr;
     QValueAxis* axisX_ = nullptr;
     QValueAxis* axisY_ = nullptr;
+    QChart* scatterChart_ = nullptr;
+    QLineSeries* density_ = nullptr;
+    QValueAxis* scatterX_ = nullptr;
+    QValueAxis* scatterY_ = nullptr;
     bool followScene_ = true;
     bool refreshing_ = false;
 };

@@ -117,6 +117,21 @@ QList<FieldSpec> makeMaterialFields() {
         {"shear_modulus", "Shear modulus G", K::Number, "GPa", 1e-9, {}, "Shear modulus G."},
         {"yield_stress", "Yield stress", K::Number, "MPa", 1e-6, {},
          "Initial yield stress (used from the 2D plasticity stage on)."},
+        {"hardening_modulus", "Hardening modulus H", K::Number, "GPa", 1e-9, {},
+         "Linear hardening: sigma_Y = xi sigma_Y0 + H eps_p; 0 is perfectly plastic."},
+        {"tensile_strength", "Tensile strength", K::Number, "GPa", 1e-9, {},
+         "Fracture: a linked pair unlinks when its central stress in tension reaches it (times the "
+         "weaker automaton's xi); 0 switches this criterion off."},
+        {"failure_strain", "Failure strain", K::Number, "", 1.0, {},
+         "Fracture: a linked pair unlinks when its automata's mean plastic strain reaches it; 0: off."},
+        {"compressive_strength", "Compressive strength", K::Number, "GPa", 1e-9, {},
+         "Fracture: the Drucker-Prager pair criterion's sigma_c; 0: off."},
+        {"scatter.distribution", "Scatter", K::Choice, "", 1.0, {"none", "uniform", "normal", "weibull"},
+         "Strength scatter: each automaton draws a multiplier xi of its yield stress and fracture "
+         "thresholds (none, uniform on 1 +- w, normal with CV w, Weibull of modulus w, mean 1); "
+         "drawn from the scene's solver.seed."},
+        {"scatter.width", "Scatter width w", K::Number, "", 1.0, {},
+         "Uniform: half-width; normal: coefficient of variation; Weibull: the modulus m."},
     };
 }
 

@@ -241,9 +241,7 @@ void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fractur
     sim.stages.push_back({"pair_stress", &Simulation::stagePairTrialStress});
     // The homogenised stress: for the return, the Drucker-Prager criterion, or the out-of-plane
     // work of the many-body term.
-    bool compressive = false;
-    for (const auto& m : sim.materials) compressive |= m.compressiveStrength > 0.0;
-    if (plasticity || (fracture && compressive) || sim.config.manyBody)
+    if (sim.needsDeviator() || sim.config.manyBody)
         sim.stages.push_back({"automaton_stress", &Simulation::stageAutomatonStress});
     sim.stages.push_back({"pair_forces", &Simulation::stagePairForces2D});
     sim.stages.push_back({"half_kick_boundaries", &Simulation::stageHalfKickBoundaries2D});

@@ -180,13 +180,12 @@ void Simulation::stageContactSearch() {
         cellNext_[k] = cellHead_[cell];
         cellHead_[cell] = static_cast<std::int32_t>(k);
     }
-    candidates_.clear();
-    for (std::size_t k = 0; k < n; ++k)
-        if (config.fullContactSearch || contactCandidate_[k] || a.epsV[k] < -0.1 || a.epsP[k] > 0.1)
-            candidates_.push_back(static_cast<std::int32_t>(k));
     auto isCandidate = [&](std::size_t k) {
         return config.fullContactSearch || contactCandidate_[k] || a.epsV[k] < -0.1 || a.epsP[k] > 0.1;
     };
+    candidates_.clear();
+    for (std::size_t k = 0; k < n; ++k)
+        if (isCandidate(k)) candidates_.push_back(static_cast<std::int32_t>(k));
     auto isLatticeNeighbour = [&](std::int32_t i, std::int32_t j) {
         for (std::int32_t e = nbrStart_[i]; e < nbrStart_[i + 1]; ++e)
             if (nbrList_[e] == j) return true;
@@ -325,6 +324,14 @@ double Simulation::sideStress(std::size_t k, bool sideJ) const {
     const double s = sideJ ? pairs.sJ[k] : pairs.sI[k];
     const double hg = sideJ ? pairs.hgJ[k] : pairs.hgI[k];
     return (config.manyBody ? automata.sigmaM[id] + s : s) + hg;
+}
+
+bool Simulation::needsDeviator() const {
+    if (config.plasticity) return true;
+    if (!config.fracture) return false;
+    for (const auto& m : materials) // the Drucker-Prager criterion reads the von Mises stress
+        if (m.compressiveStrength > 0.0) return true;
+    return false;
 }
 
 // Step 4 (PHYSICS.md 2.2): Delta h from positions, Delta l from the slip at the contact point, and
@@ -635,9 +642,7 @@ void Simulation::stageAutomatonStress() {
     auto& a = automata;
     const auto& p = pairs;
     const bool trace = config.manyBody, plastic = config.plasticity;
-    bool compressive = false; // the Drucker-Prager criterion needs the von Mises stress
-    for (const auto& m : materials) compressive |= m.compressiveStrength > 0.0;
-    const bool deviator = plastic || (config.fracture && compressive);
+    const bool deviator = needsDeviator();
     const std::size_t nb = forBlocks(a.size(), [&](BlockSums& s, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
             if (trace) {
@@ -918,9 +923,6 @@ void Simulation::buildIncidence() {
         latList_[static_cast<std::size_t>(fill[j]++)] = static_cast<std::int32_t>(2 * k + 1);
     }
     cellNext_.assign(n, -1);
-    impedance_.resize(materials.size()); // rho0 c_s per material, for the slip dashpot
-    for (std::size_t m = 0; m < materials.size(); ++m)
-        impedance_[m] = materials[m].density * materials[m].shearSpeed();
     buildContactIncidence();
 }
 
@@ -929,6 +931,9 @@ void Simulation::initialise2D() {
     auto& p = pairs;
     const std::size_t n = a.size();
     buildIncidence();
+    impedance_.resize(materials.size()); // rho0 c_s per material, for the slip dashpot
+    for (std::size_t m = 0; m < materials.size(); ++m)
+        impedance_[m] = materials[m].density * materials[m].shearSpeed();
     // Counted afresh, so that initialise() may be called again after the state was changed
     // through the API (a velocity field, a time-step factor).
     std::fill(a.linked0.begin(), a.linked0.end(), std::uint8_t{0});

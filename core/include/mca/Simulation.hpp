@@ -133,6 +133,9 @@ public:
     // Homogenised deviatoric stress (dxx, dyy, dxy) and von Mises stress of every automaton from
     // the current pair forces (PHYSICS.md 3.1 step 1-3); the plasticity stage does this itself.
     void homogeniseStress();
+    // Whether the step needs the homogenised deviator: the radial return, or the Drucker-Prager
+    // fracture criterion (which reads the von Mises stress).
+    bool needsDeviator() const;
     // Kinetic and elastic energy per body (indexed by Automata::body), J; pair sides count for the
     // body of their automaton.
     void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;

@@ -170,6 +170,57 @@ private slots:
         QVERIFY(rows >= 5);
         QCOMPARE(bad, 0);
     }
+
+    // The energy balance of runs that plastically flow, break and rub: the dissipation of the radial
+    // return is booked as the work done at the returned stresses less the change of the stored
+    // energy, the tangential work over the arm's change from q0 is stored, and the friction of
+    // contacts is a category of its own. Before (the energy above the yield surface booked, the
+    // rest unbooked): shear compression -3.2 %, normal compression at 500 m/s +0.62 %, the elastic
+    // penetration -0.78 %, the 500 m/s penetration -2.7 % (`mca bench stability` failed it).
+    void energyBalanceCloses_data() {
+        QTest::addColumn<QString>("scene");
+        QTest::addColumn<double>("velocity");
+        QTest::addColumn<bool>("inelastic");
+        QTest::addColumn<double>("tolerance");
+        QTest::newRow("compression shear 100 m/s") << "shear" << 100.0 << true << 2e-3;
+        QTest::newRow("compression normal 500 m/s") << "normal" << 500.0 << true << 2e-3;
+        QTest::newRow("penetration elastic 1520 m/s") << "penetration" << 1520.0 << false << 4e-3;
+        QTest::newRow("penetration 500 m/s") << "penetration" << 500.0 << true << 2e-2;
+        QTest::newRow("penetration 1520 m/s") << "penetration" << 1520.0 << true << 1e-2;
+    }
+    void energyBalanceCloses() {
+        QFETCH(QString, scene);
+        QFETCH(double, velocity);
+        QFETCH(bool, inelastic);
+        QFETCH(double, tolerance);
+        SceneDesc s;
+        if (scene == "penetration") { // tst_Penetration's coarse scene
+            s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/penetration.json");
+            s.solver.automatonSize = 1e-3;
+            s.penetration.plates.front().width = 0.06;
+            s.penetration.plates.front().thickness = 0.01;
+            s.penetration.rod.length = 0.04;
+            s.penetration.rod.velocity = velocity;
+            s.solver.endTime = 40e-6;
+        } else {
+            s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/compression.json");
+            s.compression.loading = scene == "shear" ? CompressionDesc::Loading::Shear
+                                                     : CompressionDesc::Loading::Normal;
+            s.compression.velocity = velocity;
+        }
+        s.solver.plasticity = s.solver.fracture = inelastic;
+        auto sim = buildSimulation(s);
+        while (sim->time() < s.solver.endTime && !sim->stopped()) sim->step();
+        QVERIFY2(!sim->stopped(), sim->instability()->message().c_str());
+        const EnergyBalance e = sim->energy();
+        QVERIFY2(std::abs(e.relativeError()) < tolerance,
+                 qPrintable(QString("balance %1 (plastic %2 J, friction %3 J, E0 + W_b %4 J)")
+                                .arg(e.relativeError()).arg(e.plastic).arg(e.friction)
+                                .arg(e.initial + e.boundaryWork)));
+        QVERIFY(e.plastic >= 0.0);
+        if (scene == "penetration") QVERIFY(e.friction > 0.0);
+        else QCOMPARE(e.friction, 0.0); // one body, no contacts
+    }
 };
 
 QTEST_GUILESS_MAIN(tst_Stability)

@@ -114,7 +114,8 @@ void writeEnergy(std::FILE* f, const Simulation& sim) {
 void summarizeEnergy(nlohmann::json& s, const EnergyBalance& e) {
     s["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
                    {"viscous_dissipation", e.viscous}, {"plastic_dissipation", e.plastic},
-                   {"fracture_dissipation", e.fracture}, {"edge_damping", e.damping},
+                   {"fracture_dissipation", e.fracture}, {"friction_dissipation", e.friction},
+                   {"edge_damping", e.damping},
                    {"boundary_work", e.boundaryWork}, {"initial", e.initial}};
     s["energy_balance_error"] = e.relativeError();
 }

@@ -87,7 +87,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
                     &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
                     &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
-                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.traceEnergy, &a.tangentK})
+                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.tangentK})
         grow(*v, 0.0);
     grow(a.returnFactor, 1.0);
     grow(a.xi, 1.0);
@@ -239,9 +239,8 @@ void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fractur
     sim.stages.push_back({"pair_kinematics", &Simulation::stagePairKinematics2D});
     sim.stages.push_back({"automaton_volume", &Simulation::stageAutomatonVolume});
     sim.stages.push_back({"pair_stress", &Simulation::stagePairTrialStress});
-    // The homogenised stress: for the return, the Drucker-Prager criterion, or the out-of-plane
-    // work of the many-body term.
-    if (sim.needsDeviator() || sim.config.manyBody)
+    // The homogenised stress: for the return or the Drucker-Prager criterion.
+    if (sim.needsDeviator())
         sim.stages.push_back({"automaton_stress", &Simulation::stageAutomatonStress});
     sim.stages.push_back({"pair_forces", &Simulation::stagePairForces2D});
     sim.stages.push_back({"half_kick_boundaries", &Simulation::stageHalfKickBoundaries2D});

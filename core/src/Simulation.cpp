@@ -280,15 +280,17 @@ EnergyBalance Simulation::energy() const {
             const double Gj = materials[a.material[p.j[k]]].shearModulus;
             e.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
                                       p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
+            // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of s
+            // on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain) and
+            // that of tau over the arm's change from q0 (docs/physics-notes.md).
+            e.elastic += p.pathI[k] + p.pathJ[k];
         }
         e.elastic += hourglassEnergy();
     }
-    // In plane strain the side energies (s^2 + tau^2)/4G leave out the work of s on the -eps_v/3
-    // part of its strain (the out-of-plane deviator); it is stored too.
-    for (const double t : automata.traceEnergy) e.elastic += t;
     e.viscous = viscousWork_;
     e.plastic = plasticWork_;
     e.fracture = fractureWork_;
+    e.friction = frictionWork_;
     e.damping = dampingWork_;
     e.boundaryWork = boundaryWork_;
     e.initial = initialEnergy_;
@@ -305,8 +307,7 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         kinetic[a.body[k]] += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] +
                                                  d * d / 8.0 * a.omega[k] * a.omega[k]);
         if (!config.oneDimensional && config.manyBody)
-            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]) +
-                                  a.traceEnergy[k];
+            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
     }
     if (config.oneDimensional) {
         elastic[0] = energy().elastic;
@@ -317,8 +318,8 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double Gi = materials[a.material[p.i[k]]].shearModulus;
         const double Gj = materials[a.material[p.j[k]]].shearModulus;
-        elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi);
-        elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj);
+        elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
+        elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
     }
 }
 
@@ -402,7 +403,7 @@ std::uint64_t Simulation::stateHash() const {
     };
     const auto& a = automata;
     for (const auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.theta, &a.omega, &a.fx, &a.fy, &a.torque,
-                          &a.epsV, &a.sigmaM, &a.epsP, &a.volOffset, &a.traceEnergy})
+                          &a.epsV, &a.sigmaM, &a.epsP, &a.volOffset})
         mixDoubles(*v);
     const auto& p = pairs;
     mix(p.size());

@@ -546,8 +546,9 @@ void Simulation::stageAutomatonVolume() {
 }
 
 // Step 6 (PHYSICS.md 2.3): elastic trial of the side forces, Delta s = 2G (Delta eps - Delta eps_v/3)
-// (2G Delta eps without the many-body term) and Delta tau = 2G Delta gamma; the work of s on the
-// eps_v/3 part of the strain (see energy()); and the hourglass side forces h K' (eps - n.E.n).
+// (2G Delta eps without the many-body term) and Delta tau = 2G Delta gamma; the part of the work
+// done on a linked side that (s^2 + tau^2)/4G over S q0 leaves out (pathI, pathJ: see energy());
+// and the hourglass side forces h K' (eps - n.E.n).
 void Simulation::stagePairTrialStress() {
     auto& p = pairs;
     const auto& a = automata;
@@ -555,7 +556,7 @@ void Simulation::stagePairTrialStress() {
     const double h = config.hourglass;
     forBlocks(p.size(), [&](BlockSums&, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            p.traceI[k] = p.traceJ[k] = 0.0;
+            if (!p.active[k] || p.state[k] != PairState::Linked) p.pathI[k] = p.pathJ[k] = 0.0;
             if (!p.active[k]) {
                 p.hgI[k] = p.hgJ[k] = 0.0;
                 continue;
@@ -567,8 +568,15 @@ void Simulation::stagePairTrialStress() {
             const double dsJ = 2.0 * Gj * (p.dEpsJ[k] - vol * a.dEpsV[j]);
             const bool linked = p.state[k] == PairState::Linked;
             if (linked) {
-                p.traceI[k] = p.area[k] * vol * p.q0i[k] * (p.sI[k] + 0.5 * dsI) * a.dEpsV[i];
-                p.traceJ[k] = p.area[k] * vol * p.q0j[k] * (p.sJ[k] + 0.5 * dsJ) * a.dEpsV[j];
+                // The work of s on the eps_v/3 part of the side's strain (the out-of-plane
+                // deviator of plane strain), and of tau over the arm's change: Delta gamma is
+                // Delta l over the current arms q (PHYSICS.md 2.2), the work S q tau Delta gamma,
+                // of which (s^2 + tau^2)/4G over S q0 holds S q0 tau Delta gamma.
+                const double S = p.area[k];
+                p.pathI[k] += S * (vol * p.q0i[k] * (p.sI[k] + 0.5 * dsI) * a.dEpsV[i] +
+                                   (p.qi[k] - p.q0i[k]) * (p.tauI[k] + Gi * p.dGamI[k]) * p.dGamI[k]);
+                p.pathJ[k] += S * (vol * p.q0j[k] * (p.sJ[k] + 0.5 * dsJ) * a.dEpsV[j] +
+                                   (p.qj[k] - p.q0j[k]) * (p.tauJ[k] + Gj * p.dGamJ[k]) * p.dGamJ[k]);
             }
             p.sI[k] += dsI;
             p.sJ[k] += dsJ;
@@ -633,49 +641,72 @@ void Simulation::homogeniseStress() {
     });
 }
 
-// Steps 6-7 (PHYSICS.md 3.1 steps 1-5), per automaton: the work of its sides' s on eps_v/3 joins
-// the stored energy; the homogenised deviator; and if sigma_int > sigma_Y, the return factor
-// M = sigma_Y / sigma_int by which every side of its linked pairs is scaled in the force stage (the
-// homogenisation is linear, so sigma_bar lands exactly on the yield surface; sigma_m is not
-// scaled), Delta eps_p = (sigma_int - sigma_Y)/(3G + H).
+// Steps 6-7 (PHYSICS.md 3.1 steps 1-5), per automaton: the homogenised deviator; and if
+// sigma_int > sigma_Y, the return factor M = sigma_Y / sigma_int by which every side of its linked
+// pairs is scaled in the force stage (the homogenisation is linear, so sigma_bar lands exactly on
+// the yield surface; sigma_m is not scaled), Delta eps_p = (sigma_int - sigma_Y)/(3G + H).
 void Simulation::stageAutomatonStress() {
     auto& a = automata;
     const auto& p = pairs;
-    const bool trace = config.manyBody, plastic = config.plasticity;
-    const bool deviator = needsDeviator();
+    const bool plastic = config.plasticity;
     const std::size_t nb = forBlocks(a.size(), [&](BlockSums& s, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            if (trace) {
-                double tr = a.traceEnergy[k];
-                forEachPairOf(k, [&](std::size_t q, bool sideJ) {
-                    if (p.active[q] && p.state[q] == PairState::Linked) tr += sideJ ? p.traceJ[q] : p.traceI[q];
-                });
-                a.traceEnergy[k] = tr;
-            }
-            if (!deviator) continue;
             homogeniseOne(p, a, k, [&](auto&& f) { forEachPairOf(k, f); });
             if (!plastic) continue;
             const MaterialModel& m = materials[a.material[k]];
             const double yield = a.xi[k] * m.yieldStress + m.hardeningModulus * a.epsP[k];
             const double sInt = a.vonMises[k];
             if (sInt > yield) {
-                // The deviatoric energy sigma_int^2 / 6G of the automaton above the yield surface
-                // is what the return dissipates.
-                s.sum[0] += a.volume0[k] * (sInt * sInt - yield * yield) / (6.0 * m.shearModulus);
-                a.returnFactor[k] = yield / sInt;
-                // The whole deviator scales by M, its out-of-plane share of the energy too.
-                a.traceEnergy[k] *= a.returnFactor[k] * a.returnFactor[k];
+                const double M = yield / sInt;
+                a.returnFactor[k] = M;
+                s.sum[0] += returnDissipation(k, M);
                 a.epsP[k] += (sInt - yield) / (3.0 * m.shearModulus + m.hardeningModulus);
                 a.vonMises[k] = yield;
-                a.dxx[k] *= a.returnFactor[k];
-                a.dyy[k] *= a.returnFactor[k];
-                a.dxy[k] *= a.returnFactor[k];
+                a.dxx[k] *= M;
+                a.dyy[k] *= M;
+                a.dxy[k] *= M;
             } else {
                 a.returnFactor[k] = 1.0;
             }
         }
     });
     for (std::size_t b = 0; b < nb; ++b) plasticWork_ += blocks_[b].sum[0];
+}
+
+// What the radial return of automaton k (factor M) dissipates in this step, booked as the
+// integrator sees it: the work its sides' stresses do over the step, at the stresses the forces
+// use (the returned s_old at the start, M s_trial at the end: velocity Verlet's trapezoid), less
+// the change of the energy stored in them (energy(): (s^2 + tau^2)/4G per side and the side's
+// path share, which the return scales by M^2 with the rest of the deviator). Per side and
+// channel this is S q0 (s_old + M s_trial)(1 - M) s_trial / 4G, the mean stress times the plastic
+// strain increment; without a return it is zero. Booking the deviatoric energy above the yield
+// surface instead, Omega0 (sigma_int^2 - sigma_Y^2)/6G, missed that the sides' energies do not add
+// up to the homogenised deviator's (non-affine parts) and that the trial stores more than the
+// returned forces do work (docs/physics-notes.md).
+double Simulation::returnDissipation(std::size_t k, double M) const {
+    const auto& a = automata;
+    const auto& p = pairs;
+    const double G = materials[a.material[k]].shearModulus;
+    if (!(G > 0.0)) return 0.0;
+    const double vol = config.manyBody ? kThird : 0.0;
+    const double dEpsV = a.dEpsV[k];
+    double side = 0.0, path = 0.0;
+    forEachPairOf(k, [&](std::size_t q, bool sideJ) {
+        if (!p.active[q] || p.state[q] != PairState::Linked) return;
+        const double S = p.area[q], q0 = sideJ ? p.q0j[q] : p.q0i[q], arm = sideJ ? p.qj[q] : p.qi[q];
+        const double sT = sideJ ? p.sJ[q] : p.sI[q], tT = sideJ ? p.tauJ[q] : p.tauI[q];
+        const double ds = 2.0 * G * ((sideJ ? p.dEpsJ[q] : p.dEpsI[q]) - vol * dEpsV);
+        const double dGam = sideJ ? p.dGamJ[q] : p.dGamI[q];
+        const double sOld = sT - ds, tOld = tT - 2.0 * G * dGam;
+        side += S * q0 * ((sOld + M * sT) * sT + (tOld + M * tT) * tT);
+        // The path-integrated share (stagePairTrialStress): its work at the returned stresses,
+        // less what the trial stored, less what the return removes of it, (1 - M^2) E.
+        const double mean = 0.5 * (sOld + M * sT) - (sOld + 0.5 * ds);
+        const double meanT = 0.5 * (tOld + M * tT) - (tOld + G * dGam);
+        const double stored = sideJ ? p.pathJ[q] : p.pathI[q];
+        path += S * (vol * q0 * mean * dEpsV + (arm - q0) * meanT * dGam) - (M * M - 1.0) * stored;
+    });
+    return side * (1.0 - M) / (4.0 * G) + path;
 }
 
 // Steps 7-9 per pair. The radial return scales the sides of linked pairs by their automaton's M.
@@ -712,6 +743,9 @@ void Simulation::stagePairForces2D() {
                     p.tauI[k] *= Mi;
                     p.sJ[k] *= Mj;
                     p.tauJ[k] *= Mj;
+                    // The whole deviator scales by M, the path share of the side's energy too.
+                    p.pathI[k] *= Mi * Mi;
+                    p.pathJ[k] *= Mj * Mj;
                 }
                 if (fracture && k < lattice) {
                     const double weakest = std::min(a.xi[i], a.xi[j]);
@@ -730,13 +764,14 @@ void Simulation::stagePairForces2D() {
                     if (broken) {
                         brokeNow_[k] = 1;
                         ++s.count;
-                        // Its stored energy is released: the sides' and the hourglass terms'
-                        // (which still act in this step's force, then vanish).
+                        // Its stored energy is released: the sides' (with their path shares) and the
+                        // hourglass terms' (which still act in this step's force, then vanish).
                         s.sum[1] += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], mi.shearModulus) +
                                                  p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus)) +
-                                    hourglassSideEnergy(k);
+                                    p.pathI[k] + p.pathJ[k] + hourglassSideEnergy(k);
                         p.state[k] = PairState::Unlinked;
                         p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
+                        p.pathI[k] = p.pathJ[k] = 0.0;
                         if (p.r[k] >= p.r0[k]) { // open: no compression to carry
                             p.active[k] = 0;
                             p.sigma[k] = p.tau[k] = 0.0;
@@ -765,6 +800,9 @@ void Simulation::stagePairForces2D() {
                     p.sJ[k] += shift;
                     sigma = capped;
                 }
+                // The tangential force at the start of the step (the sides before this step's
+                // trial), for the friction work below.
+                const double tauOld = tau - (mi.shearModulus * p.dGamI[k] + mj.shearModulus * p.dGamJ[k]);
                 const double cap = mu * -sigma;
                 if (std::abs(tau) > cap) {
                     const double f = std::abs(tau) > 0.0 ? cap / std::abs(tau) : 0.0;
@@ -772,6 +810,11 @@ void Simulation::stagePairForces2D() {
                     p.tauJ[k] *= f;
                     tau *= f;
                 }
+                // Friction: the work of a contact's tangential force over the slip (velocity
+                // Verlet's trapezoid). A contact stores nothing (energy()): what its tangential
+                // spring takes up before it slides is given back only while it stays closed, and
+                // is lost when it opens.
+                s.sum[2] += p.area[k] * 0.5 * (tauOld + tau) * p.slipRate[k] * dt_;
             }
             const double damp = zeta * 0.5 * (impedance_[a.material[i]] + impedance_[a.material[j]]) *
                                 p.slipRate[k];
@@ -791,6 +834,7 @@ void Simulation::stagePairForces2D() {
     for (std::size_t b = 0; b < nb; ++b) {
         const BlockSums& s = blocks_[b];
         dash += s.sum[0];
+        frictionWork_ += s.sum[2];
         if (s.count == 0) continue;
         // The automaton side of the pairs that broke, in pair order.
         fractureWork_ += s.sum[1];

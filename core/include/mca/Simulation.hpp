@@ -64,11 +64,12 @@ struct EnergyBalance {
     double viscous = 0.0;        // J dissipated by the artificial viscosity so far
     double plastic = 0.0;        // J dissipated by plasticity so far (2D)
     double fracture = 0.0;       // J released by pairs switching to unlinked (2D)
+    double friction = 0.0;       // J done by the tangential (Coulomb) force of contacts (2D)
     double damping = 0.0;        // J removed at damped or absorbing edges (2D)
     double boundaryWork = 0.0;   // J done on the system by prescribed-velocity automata so far
     double initial = 0.0;        // J, kinetic + elastic at t = 0
     double mechanical() const { return kinetic + elastic; }
-    double dissipated() const { return viscous + plastic + fracture + damping; }
+    double dissipated() const { return viscous + plastic + fracture + friction + damping; }
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
     double relativeError() const;
 };
@@ -181,6 +182,7 @@ private:
     double verletKineticTerm() const; // dt^2/8 sum F^2/m (+ torques), J: see energy()
     // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
     double hourglassSideEnergy(std::size_t k) const;
+    double returnDissipation(std::size_t k, double M) const; // J, see the .cpp
     double hourglassEnergy() const; // over the linked pairs, J
 
     double time_ = 0.0;
@@ -201,6 +203,7 @@ private:
     std::size_t latticePairs_ = 0;
     double plasticWork_ = 0.0;     // J dissipated by the radial return
     double fractureWork_ = 0.0;    // J released when pairs unlinked
+    double frictionWork_ = 0.0;    // J done by the tangential force of contacts
     double dampingWork_ = 0.0;     // J removed by damped and absorbing edges
     // Cell list of the contact search (cellHead_ is all -1 between searches).
     std::vector<std::int32_t> cellHead_, cellNext_, candidates_;

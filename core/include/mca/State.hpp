@@ -60,7 +60,6 @@ struct Automata {
     std::vector<std::uint8_t> broken;  // of those, now unlinked
     std::vector<double> exx, eyy, exy; // strain tensor fitted to the automaton's pairs (NaN: none)
     std::vector<double> tangentK;      // K'(eps_v) of the last volume update, Pa
-    std::vector<double> traceEnergy;   // J: work of its pairs' s on -eps_v/3 (plane strain)
 
     std::size_t size() const { return x.size(); }
 
@@ -70,7 +69,7 @@ struct Automata {
         for (const auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                               &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
                               &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &returnFactor, &vonMises,
-                              &epsP, &xi, &exx, &eyy, &exy, &tangentK, &traceEnergy})
+                              &epsP, &xi, &exx, &eyy, &exy, &tangentK})
             b += v->capacity() * sizeof(double);
         b += (material.capacity() + body.capacity()) * sizeof(std::uint16_t);
         b += boundary.capacity() + edge.capacity() + cappedOnce.capacity() + linked0.capacity() +
@@ -82,7 +81,7 @@ struct Automata {
         for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
                         &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
                         &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy,
-                        &traceEnergy, &tangentK})
+                        &tangentK})
             v->assign(n, 0.0);
         returnFactor.assign(n, 1.0);
         xi.assign(n, 1.0);
@@ -123,16 +122,18 @@ struct Pairs {
     std::vector<double> tau;          // applied tangential specific force, Pa
     std::vector<double> slipRate;     // relative slip rate at the contact point, m/s
     // Per-pair results gathered by each automaton in pair order (so that any number of threads
-    // adds them in the same order): force on i (on j the opposite), torques on i and j, and the
-    // work of the sides' s on eps_v/3 in the last step.
-    std::vector<double> fx, fy, torqueI, torqueJ, traceI, traceJ;
+    // adds them in the same order): force on i (on j the opposite), torques on i and j; and per
+    // side of a linked pair the part of its stored energy that (s^2 + tau^2)/4G over S q0 leaves
+    // out, integrated along the path (the work of s on -eps_v/3 and of tau over the arm's change
+    // from q0; docs/physics-notes.md "Energy bookkeeping"), J.
+    std::vector<double> fx, fy, torqueI, torqueJ, pathI, pathJ;
     std::vector<std::uint8_t> active; // 1 while the pair carries force (linked, or in contact)
 
     // The per-pair arrays of doubles (i, j, state and active aside), for code that resizes them.
     std::array<std::vector<double>*, 31> doubleArrays() {
         return {&r0, &area, &r, &eps, &epsRate, &sigma, &sigmaVisc, &nx, &ny, &q0i, &q0j, &qi, &qj,
                 &dEpsI, &dEpsJ, &dGamI, &dGamJ, &sI, &sJ, &tauI, &tauJ, &tau, &slipRate, &hgI,
-                &hgJ, &fx, &fy, &torqueI, &torqueJ, &traceI, &traceJ};
+                &hgJ, &fx, &fy, &torqueI, &torqueJ, &pathI, &pathJ};
     }
 
     std::size_t size() const { return i.size(); }

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -34,6 +35,39 @@ inline double wrap(double dx, double period) {
     return period > 0.0 ? dx - period * std::nearbyint(dx / period) : dx;
 }
 } // namespace
+
+// The incidence lists (CSR, entry 2k + side) as plain pointers, read once per pass: an automaton
+// pass gathers through them without reloading the vectors after every store.
+struct Simulation::Incidence {
+    const std::int32_t* latStart;
+    const std::int32_t* latList;
+    const double* latWeight;
+    const std::int32_t* conStart;
+    const std::int32_t* conList;
+    const double* conWeight;
+    // f(pairIndex, sideJ) for every pair of automaton `id`, in pair order (lattice pairs first).
+    // An f that takes a third argument also gets the side's weight S q0 / Omega0.
+    template <class F> void forEach(std::size_t id, F&& f) const {
+        constexpr bool weighted = std::is_invocable_v<F&, std::size_t, bool, double>;
+        for (std::int32_t e = latStart[id], last = latStart[id + 1]; e < last; ++e) {
+            if constexpr (weighted)
+                f(static_cast<std::size_t>(latList[e] >> 1), (latList[e] & 1) != 0, latWeight[e]);
+            else
+                f(static_cast<std::size_t>(latList[e] >> 1), (latList[e] & 1) != 0);
+        }
+        for (std::int32_t e = conStart[id], last = conStart[id + 1]; e < last; ++e) {
+            if constexpr (weighted)
+                f(static_cast<std::size_t>(conList[e] >> 1), (conList[e] & 1) != 0, conWeight[e]);
+            else
+                f(static_cast<std::size_t>(conList[e] >> 1), (conList[e] & 1) != 0);
+        }
+    }
+};
+
+Simulation::Incidence Simulation::incidence() const {
+    return {latStart_.data(), latList_.data(), latWeight_.data(),
+            conStart_.data(), conList_.data(), conWeight_.data()};
+}
 
 // Runs body(block, begin, end) over fixed blocks of [0, n), in parallel; returns the block count.
 // blocks_[b] is zeroed before body runs on block b.
@@ -54,12 +88,7 @@ template <class F> std::size_t Simulation::forBlocks(std::size_t n, F&& body) {
 // f(pairIndex, sideJ) for every pair of automaton `id`, in pair order (lattice pairs come first,
 // contacts after them).
 template <class F> void Simulation::forEachPairOf(std::size_t id, F&& f) const {
-    for (std::int32_t e = latStart_[id]; e < latStart_[id + 1]; ++e)
-        f(static_cast<std::size_t>(latList_[static_cast<std::size_t>(e)] >> 1),
-          (latList_[static_cast<std::size_t>(e)] & 1) != 0);
-    for (std::int32_t e = conStart_[id]; e < conStart_[id + 1]; ++e)
-        f(static_cast<std::size_t>(conList_[static_cast<std::size_t>(e)] >> 1),
-          (conList_[static_cast<std::size_t>(e)] & 1) != 0);
+    incidence().forEach(id, f);
 }
 
 // Steps 1-2: V, omega += a dt/2; R, theta += V dt. With contacts, the largest displacement since
@@ -72,22 +101,39 @@ void Simulation::stageHalfKickDrift2D() {
     const double w = config.periodicWidth;
     const bool track = contactsBuilt_;
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
+        const double hk = h, dtk = dt, wk = w;
+        const bool trackk = track;
+        const double* __restrict fx = a.fx.data();
+        const double* __restrict fy = a.fy.data();
+        const double* __restrict torque = a.torque.data();
+        const double* __restrict invMassX = a.invMassX.data();
+        const double* __restrict invMassY = a.invMassY.data();
+        const double* __restrict invInertia = a.invInertia.data();
+        const double* __restrict xAtBuild = xAtBuild_.data();
+        const double* __restrict yAtBuild = yAtBuild_.data();
+        double* __restrict vx = a.vx.data();
+        double* __restrict vy = a.vy.data();
+        double* __restrict omega = a.omega.data();
+        double* __restrict x = a.x.data();
+        double* __restrict y = a.y.data();
+        double* __restrict theta = a.theta.data();
         double move2 = 0.0;
         for (std::size_t k = begin; k < end; ++k) {
-            a.vx[k] += h * a.fx[k] * a.invMassX[k];
-            a.vy[k] += h * a.fy[k] * a.invMassY[k];
-            a.omega[k] += h * a.torque[k] * a.invInertia[k];
-            a.x[k] += dt * a.vx[k];
-            a.y[k] += dt * a.vy[k];
-            a.theta[k] += dt * a.omega[k];
+            vx[k] += hk * fx[k] * invMassX[k];
+            vy[k] += hk * fy[k] * invMassY[k];
+            omega[k] += hk * torque[k] * invInertia[k];
+            x[k] += dtk * vx[k];
+            y[k] += dtk * vy[k];
+            theta[k] += dtk * omega[k];
             // Keep centres inside the period so that positions stay small; pairs use minimum
             // images.
-            if (w > 0.0) {
-                if (a.x[k] < 0.0) a.x[k] += w;
-                else if (a.x[k] >= w) a.x[k] -= w;
+            if (wk > 0.0) {
+                if (x[k] < 0.0) x[k] += wk;
+                else if (x[k] >= wk) x[k] -= wk;
             }
-            if (track) {
-                const double dx = a.x[k] - xAtBuild_[k], dy = a.y[k] - yAtBuild_[k];
+            if (trackk) {
+                const double dx = x[k] - xAtBuild[k], dy = y[k] - yAtBuild[k];
                 move2 = std::max(move2, dx * dx + dy * dy);
             }
         }
@@ -108,12 +154,18 @@ void Simulation::buildContactIncidence() {
     }
     for (std::size_t k = 0; k < n; ++k) conStart_[k + 1] += conStart_[k];
     conList_.resize(static_cast<std::size_t>(conStart_[n]));
+    conWeight_.resize(conList_.size());
     // Fill in pair order; cellNext_ (one int per automaton, free outside the search) is the cursor.
+    // With each entry its side's weight S q0 / Omega0 (homogeniseOne).
     for (std::size_t k = 0; k < n; ++k) cellNext_[k] = conStart_[k];
     for (std::size_t k = latticePairs_; k < p.size(); ++k) {
         const auto e = static_cast<std::int32_t>(2 * k);
-        conList_[static_cast<std::size_t>(cellNext_[static_cast<std::size_t>(p.i[k])]++)] = e;
-        conList_[static_cast<std::size_t>(cellNext_[static_cast<std::size_t>(p.j[k])]++)] = e + 1;
+        const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
+        const auto ei = static_cast<std::size_t>(cellNext_[i]++), ej = static_cast<std::size_t>(cellNext_[j]++);
+        conList_[ei] = e;
+        conList_[ej] = e + 1;
+        conWeight_[ei] = p.area[k] * p.q0i[k] / automata.volume0[i];
+        conWeight_[ej] = p.area[k] * p.q0j[k] / automata.volume0[j];
     }
 }
 
@@ -173,10 +225,14 @@ void Simulation::stageContactSearch() {
         return std::pair<std::int64_t, std::int64_t>{cx, cy};
     };
     // Every automaton in the grid (lists in increasing automaton order), the search from the
-    // candidates only.
+    // candidates only. Each automaton's cell and whether it is a candidate are kept for the
+    // search and the clean-up (scratch sized once).
+    cellOfAutomaton_.resize(n);
+    candidateNow_.resize(n);
     for (std::size_t k = n; k-- > 0;) {
         const auto [cx, cy] = cellOf(k);
         const auto cell = static_cast<std::size_t>(cy * nxCells + cx);
+        cellOfAutomaton_[k] = cell;
         cellNext_[k] = cellHead_[cell];
         cellHead_[cell] = static_cast<std::int32_t>(k);
     }
@@ -184,8 +240,11 @@ void Simulation::stageContactSearch() {
         return config.fullContactSearch || contactCandidate_[k] || a.epsV[k] < -0.1 || a.epsP[k] > 0.1;
     };
     candidates_.clear();
-    for (std::size_t k = 0; k < n; ++k)
-        if (isCandidate(k)) candidates_.push_back(static_cast<std::int32_t>(k));
+    for (std::size_t k = 0; k < n; ++k) {
+        const bool candidate = isCandidate(k);
+        candidateNow_[k] = candidate;
+        if (candidate) candidates_.push_back(static_cast<std::int32_t>(k));
+    }
     auto isLatticeNeighbour = [&](std::int32_t i, std::int32_t j) {
         for (std::int32_t e = nbrStart_[i]; e < nbrStart_[i + 1]; ++e)
             if (nbrList_[e] == j) return true;
@@ -209,7 +268,7 @@ void Simulation::stageContactSearch() {
                     for (std::int32_t m = cellHead_[static_cast<std::size_t>(uy * nxCells + ux)]; m >= 0;
                          m = cellNext_[static_cast<std::size_t>(m)]) {
                         const bool fromI = m > k32;
-                        if (m == k32 || (!fromI && isCandidate(static_cast<std::size_t>(m)))) continue;
+                        if (m == k32 || (!fromI && candidateNow_[static_cast<std::size_t>(m)])) continue;
                         const double dx = a.x[m] - a.x[k], dy = a.y[m] - a.y[k];
                         if (dx * dx + dy * dy > cut2) continue;
                         if (isLatticeNeighbour(k32, m)) continue;
@@ -234,10 +293,7 @@ void Simulation::stageContactSearch() {
     }
     found_.clear();
     for (std::size_t t = 0; t < parts; ++t) found_.insert(found_.end(), foundPart_[t].begin(), foundPart_[t].end());
-    for (std::size_t k = 0; k < n; ++k) { // leave the grid empty for the next search
-        const auto [cx, cy] = cellOf(k);
-        cellHead_[static_cast<std::size_t>(cy * nxCells + cx)] = -1;
-    }
+    for (std::size_t k = 0; k < n; ++k) cellHead_[cellOfAutomaton_[k]] = -1; // empty for the next search
     // Sort by (i, offset, j): most come in order already (insertion sort, no allocation).
     auto before = [](const FoundContact& u, const FoundContact& v) {
         return u.i != v.i ? u.i < v.i : u.offset != v.offset ? u.offset < v.offset : u.j < v.j;
@@ -341,76 +397,138 @@ bool Simulation::needsDeviator() const {
 void Simulation::stagePairKinematics2D() {
     auto& p = pairs;
     const auto& a = automata;
-    const double period = config.periodicWidth;
-    const double dt = dt_;
-    const double relax = config.splitRelaxation;
-    const bool manyBody = config.manyBody;
     forBlocks(p.size(), [&](BlockSums&, std::size_t begin, std::size_t end) {
+        // Everything the loops read through locals, the arrays through restrict pointers (they
+        // never overlap): nothing is reloaded after each store or the atan2 call. The same
+        // operations in the same order as written out: the same bits.
+        const double period = config.periodicWidth;
+        const double dt = dt_;
+        const double relax = config.splitRelaxation;
+        const bool manyBody = config.manyBody;
+        const double* __restrict shear = shear_.data();
+        const std::int32_t* __restrict pi = p.i.data();
+        const std::int32_t* __restrict pj = p.j.data();
+        const PairState* __restrict state = p.state.data();
+        std::uint8_t* __restrict active = p.active.data();
+        const double* __restrict r0 = p.r0.data();
+        const double* __restrict q0i = p.q0i.data();
+        const double* __restrict q0j = p.q0j.data();
+        double* __restrict pr = p.r.data();
+        double* __restrict pnx = p.nx.data();
+        double* __restrict pny = p.ny.data();
+        double* __restrict pqi = p.qi.data();
+        double* __restrict pqj = p.qj.data();
+        double* __restrict sI = p.sI.data();
+        double* __restrict sJ = p.sJ.data();
+        double* __restrict tauI = p.tauI.data();
+        double* __restrict tauJ = p.tauJ.data();
+        double* __restrict dEpsI = p.dEpsI.data();
+        double* __restrict dEpsJ = p.dEpsJ.data();
+        double* __restrict dGamI = p.dGamI.data();
+        double* __restrict dGamJ = p.dGamJ.data();
+        double* __restrict slipRate = p.slipRate.data();
+        const double* __restrict ax = a.x.data();
+        const double* __restrict ay = a.y.data();
+        const double* __restrict omega = a.omega.data();
+        const double* __restrict sigmaM = a.sigmaM.data();
+        const double* __restrict dEpsV = a.dEpsV.data();
+        // Two loops over the block: the geometry (Delta h and Delta phi into block scratch), then
+        // the split. Each pair only reads and writes its own data, so this is the one loop's
+        // result; short loop bodies let the processor overlap more pairs.
+        double dhOf[kBlock], dPhiOf[kBlock];
         for (std::size_t k = begin; k < end; ++k) {
-            const std::int32_t i = p.i[k], j = p.j[k];
-            const double dx = wrap(a.x[j] - a.x[i], period), dy = a.y[j] - a.y[i];
+            const std::int32_t i = pi[k], j = pj[k];
+            const double dx = wrap(ax[j] - ax[i], period), dy = ay[j] - ay[i];
             const double r = std::sqrt(dx * dx + dy * dy);
             const double nx = dx / r, ny = dy / r;
-            const double dh = r - p.r[k];
-            // Rotation of the pair axis over the step, from its directions before and after.
-            const double dPhi = std::atan2(p.nx[k] * ny - p.ny[k] * nx, p.nx[k] * nx + p.ny[k] * ny);
-            p.r[k] = r;
-            p.nx[k] = nx;
-            p.ny[k] = ny;
-            const bool linked = p.state[k] == PairState::Linked;
+            const double nxOld = pnx[k], nyOld = pny[k];
+            dhOf[k - begin] = r - pr[k];
+            pr[k] = r;
+            pnx[k] = nx;
+            pny[k] = ny;
+            // Rotation of the pair axis over the step, from its directions before and after: only
+            // where it is used (not for a contact that is apart or opens, below). An axis that did
+            // not turn at all (both automata at rest) has sine +-0 and cosine > 0, and atan2 of
+            // that is the sine itself (C Annex F): no call.
+            if (state[k] == PairState::Linked || (!(r >= r0[k]) && active[k])) {
+                const double sine = nxOld * ny - nyOld * nx, cosine = nxOld * nx + nyOld * ny;
+                dPhiOf[k - begin] = sine == 0.0 && cosine > 0.0 ? sine : std::atan2(sine, cosine);
+            }
+        }
+        // The split (Delta eps per side, the new q) of the pairs that carry force; then their
+        // slip (Delta l, Delta gamma), from the mid-step q kept in block scratch.
+        double qiMidOf[kBlock], qjMidOf[kBlock];
+        bool slips[kBlock];
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::int32_t i = pi[k], j = pj[k];
+            const double r = pr[k];
+            const double dh = dhOf[k - begin];
+            const bool linked = state[k] == PairState::Linked;
+            slips[k - begin] = false;
             if (!linked) {
-                if (r >= p.r0[k]) { // apart: no force, no history
-                    p.active[k] = 0;
-                    p.qi[k] = p.q0i[k] * r / p.r0[k];
-                    p.qj[k] = p.q0j[k] * r / p.r0[k];
-                    p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-                    p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
-                    p.slipRate[k] = 0.0;
+                if (r >= r0[k]) { // apart: no force, no history
+                    active[k] = 0;
+                    pqi[k] = q0i[k] * r / r0[k];
+                    pqj[k] = q0j[k] * r / r0[k];
+                    sI[k] = sJ[k] = tauI[k] = tauJ[k] = 0.0;
+                    dEpsI[k] = dEpsJ[k] = dGamI[k] = dGamJ[k] = 0.0;
+                    slipRate[k] = 0.0;
                     continue;
                 }
-                if (!p.active[k]) { // contact opens: reset to the current geometry
-                    p.active[k] = 1;
-                    const double f = r / p.r0[k];
-                    p.qi[k] = p.q0i[k] * f;
-                    p.qj[k] = p.q0j[k] * f;
-                    p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-                    p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
-                    p.slipRate[k] = 0.0;
+                if (!active[k]) { // contact opens: reset to the current geometry
+                    active[k] = 1;
+                    const double f = r / r0[k];
+                    pqi[k] = q0i[k] * f;
+                    pqj[k] = q0j[k] * f;
+                    sI[k] = sJ[k] = tauI[k] = tauJ[k] = 0.0;
+                    dEpsI[k] = dEpsJ[k] = dGamI[k] = dGamJ[k] = 0.0;
+                    slipRate[k] = 0.0;
                     continue;
                 }
             }
-            const double qiOld = p.qi[k], qjOld = p.qj[k];
-            const double Gi = materials[a.material[i]].shearModulus;
-            const double Gj = materials[a.material[j]].shearModulus;
-            const double ai = p.q0i[k], aj = p.q0j[k];
+            slips[k - begin] = true;
+            const double qiOld = pqi[k], qjOld = pqj[k];
+            const double Gi = shear[i];
+            const double Gj = shear[j];
+            const double ai = q0i[k], aj = q0j[k];
             // Mismatch of the known (lagged) parts of the two sides' central forces.
-            const double R = relax * (manyBody ? (a.sigmaM[j] + p.sJ[k] - 2.0 * Gj * a.dEpsV[j] * kThird) -
-                                                     (a.sigmaM[i] + p.sI[k] - 2.0 * Gi * a.dEpsV[i] * kThird)
-                                               : p.sJ[k] - p.sI[k]);
+            const double R = relax * (manyBody ? (sigmaM[j] + sJ[k] - 2.0 * Gj * dEpsV[j] * kThird) -
+                                                     (sigmaM[i] + sI[k] - 2.0 * Gi * dEpsV[i] * kThird)
+                                               : sJ[k] - sI[k]);
             // Two sides without shear stiffness (shear_modulus 0 is allowed) have no split by G:
             // they take the same strain (den would be 0 and the split 0/0, a NaN at the first step).
             const double den = 2.0 * Gi * aj + 2.0 * Gj * ai;
             const double dEi = den > 0.0 ? (2.0 * Gj * dh + aj * R) / den : dh / (ai + aj);
             const double dEj = den > 0.0 ? (2.0 * Gi * dh - ai * R) / den : dh / (ai + aj);
-            p.dEpsI[k] = dEi;
-            p.dEpsJ[k] = dEj;
-            p.qi[k] += ai * dEi;
-            p.qj[k] += aj * dEj;
+            dEpsI[k] = dEi;
+            dEpsJ[k] = dEj;
+            const double qi = qiOld + ai * dEi, qj = qjOld + aj * dEj;
+            pqi[k] = qi;
+            pqj[k] = qj;
+            qiMidOf[k - begin] = 0.5 * (qiOld + qi);
+            qjMidOf[k - begin] = 0.5 * (qjOld + qj);
+        }
+        for (std::size_t k = begin; k < end; ++k) {
+            if (!slips[k - begin]) continue;
+            const std::int32_t i = pi[k], j = pj[k];
+            const double Gi = shear[i];
+            const double Gj = shear[j];
+            const double dPhi = dPhiOf[k - begin];
+            const double qi = pqi[k], qj = pqj[k];
             // Delta l = [(V_j - V_i).t - omega_i q_ij - omega_j q_ji] Delta t (PHYSICS.md 2.2) as a
             // midpoint quadrature over the step: (V_j - V_i).t Delta t is r Delta phi, and the lever
             // arms are the mid-step q. With t and q taken at the end of the step instead, each step
             // was off by Delta phi Delta h / r, a first-order error that built up a spurious tau
             // and an energy drift growing as (t dt)^2 (issue 6, the long run: 1.05e-4 at 1e6 steps
             // from this alone; docs/physics-notes.md).
-            const double qiMid = 0.5 * (qiOld + p.qi[k]), qjMid = 0.5 * (qjOld + p.qj[k]);
-            const double dl = (p.qi[k] + p.qj[k]) *
-                              (dPhi - (a.omega[i] * qiMid + a.omega[j] * qjMid) * dt / (qiMid + qjMid));
-            p.slipRate[k] = dl / dt;
-            const double Rt = relax * (p.tauJ[k] - p.tauI[k]);
-            const double qi = p.qi[k], qj = p.qj[k];
+            const double qiMid = qiMidOf[k - begin], qjMid = qjMidOf[k - begin];
+            const double dl = (qi + qj) *
+                              (dPhi - (omega[i] * qiMid + omega[j] * qjMid) * dt / (qiMid + qjMid));
+            slipRate[k] = dl / dt;
+            const double Rt = relax * (tauJ[k] - tauI[k]);
             const double denT = 2.0 * Gi * qj + 2.0 * Gj * qi;
-            p.dGamI[k] = denT > 0.0 ? (2.0 * Gj * dl + qj * Rt) / denT : dl / (qi + qj);
-            p.dGamJ[k] = denT > 0.0 ? (2.0 * Gi * dl - qi * Rt) / denT : dl / (qi + qj);
+            dGamI[k] = denT > 0.0 ? (2.0 * Gj * dl + qj * Rt) / denT : dl / (qi + qj);
+            dGamJ[k] = denT > 0.0 ? (2.0 * Gi * dl - qi * Rt) / denT : dl / (qi + qj);
         }
     });
 }
@@ -441,66 +559,96 @@ void Simulation::stageAutomatonVolume() {
     auto& a = automata;
     const auto& p = pairs;
     const std::size_t n = a.size();
-    const double d = config.referenceSize;
-    const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
-    const double cld = config.viscosity.linear * d;
-    const double invDt = 1.0 / dt_;
-    const bool hourglass = config.hourglass > 0.0;
     // sum[0]: fracture energy of fading offsets, sum[1]: viscous power; max[0]: compression rate,
     // max[1]: K'/rho of compressed automata; first: first newly capped automaton, count: how many;
     // other: first collapsed automaton.
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
+        const double d = config.referenceSize;
+        const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
+        const double cld = config.viscosity.linear * d;
+        const double invDt = 1.0 / dt_;
+        const bool hourglass = config.hourglass > 0.0;
+        const MaterialModel* const mat = materials.data();
+        const Incidence inc = incidence();
+        const PairState* __restrict state = p.state.data();
+        const std::uint8_t* __restrict active = p.active.data();
+        const double* __restrict area = p.area.data();
+        const double* __restrict q0i = p.q0i.data();
+        const double* __restrict q0j = p.q0j.data();
+        const double* __restrict pqi = p.qi.data();
+        const double* __restrict pqj = p.qj.data();
+        const double* __restrict pnx = p.nx.data();
+        const double* __restrict pny = p.ny.data();
+        const std::uint16_t* __restrict material = a.material.data();
+        const double* __restrict volume0 = a.volume0.data();
+        double* __restrict volOffset = a.volOffset.data();
+        double* __restrict volSum = a.volSum.data();
+        double* __restrict tangentK = a.tangentK.data();
+        double* __restrict epsV = a.epsV.data();
+        double* __restrict dEpsV = a.dEpsV.data();
+        double* __restrict viscQ = a.viscQ.data();
+        double* __restrict sigmaM = a.sigmaM.data();
+        std::uint8_t* __restrict cappedOnce = a.cappedOnce.data();
+        double* __restrict exx = a.exx.data();
+        double* __restrict eyy = a.eyy.data();
+        double* __restrict exy = a.exy.data();
+        // The block's sums and maxima in registers, stored once at the end (the same sequence of
+        // operations as on s itself).
+        double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
         for (std::size_t k = begin; k < end; ++k) {
             double vol = 0.0;
             double f0 = 0, f1 = 0, f2 = 0, f3 = 0, f4 = 0, f5 = 0, f6 = 0, f7 = 0, f8 = 0;
-            forEachPairOf(k, [&](std::size_t q, bool sideJ) {
-                if (!p.active[q]) return;
-                vol += sideJ ? p.area[q] * (p.qj[q] - p.q0j[q]) : p.area[q] * (p.qi[q] - p.q0i[q]);
-                if (!hourglass || p.state[q] != PairState::Linked) return;
-                const double nx = p.nx[q], ny = p.ny[q];
+            inc.forEach(k, [&](std::size_t q, bool sideJ) {
+                if (!active[q]) return;
+                const double* __restrict qs = sideJ ? pqj : pqi;
+                const double* __restrict q0s = sideJ ? q0j : q0i;
+                vol += area[q] * (qs[q] - q0s[q]);
+                if (!hourglass || state[q] != PairState::Linked) return;
+                const double nx = pnx[q], ny = pny[q];
                 const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
-                const double e = sideJ ? p.qj[q] / p.q0j[q] - 1.0 : p.qi[q] / p.q0i[q] - 1.0;
+                const double e = qs[q] / q0s[q] - 1.0;
                 f0 += gx * gx; f1 += gx * gy; f2 += gx * gxy;
                 f3 += gy * gy; f4 += gy * gxy; f5 += gxy * gxy;
                 f6 += gx * e; f7 += gy * e; f8 += gxy * e;
             });
-            const MaterialModel& m = materials[a.material[k]];
+            const MaterialModel& m = mat[material[k]];
             // A pair that broke open leaves its last S (q - q0) > 0 in the automaton's volume:
             // dropping it at once would jump eps_v, and sigma_m with it, by up to K'/6 in one step
             // (an impulse that drove the impact zone unstable). The offset fades by 10 % a step
             // while it keeps the automaton in tension, never past eps_v = 0, and the strain energy
             // it releases is booked as fracture energy (docs/physics-notes.md); it never adds
             // compression, so it never creates energy.
-            if (a.volOffset[k] > 0.0) {
-                const double before = vol + a.volOffset[k];
+            if (volOffset[k] > 0.0) {
+                const double before = vol + volOffset[k];
                 if (before > 0.0) {
-                    const double faded = std::max(0.9 * a.volOffset[k], -vol);
-                    const double om = a.volume0[k];
-                    s.sum[0] += om * (m.response.energy(before / om) - m.response.energy((vol + faded) / om));
-                    a.volOffset[k] = std::max(0.0, faded);
+                    const double faded = std::max(0.9 * volOffset[k], -vol);
+                    const double om = volume0[k];
+                    fadeWork += om * (m.response.energy(before / om) - m.response.energy((vol + faded) / om));
+                    volOffset[k] = std::max(0.0, faded);
                 }
-                vol += a.volOffset[k];
+                vol += volOffset[k];
             }
-            a.volSum[k] = vol;
-            const double ev = vol / a.volume0[k];
+            volSum[k] = vol;
+            const double ev = vol / volume0[k];
             const double tangent = m.response.tangent(ev);
-            a.tangentK[k] = tangent;
-            if (ev < 0.0) s.max[1] = std::max(s.max[1], tangent / m.density);
-            const double dev = ev - a.epsV[k];
-            a.dEpsV[k] = dev;
-            a.epsV[k] = ev;
+            tangentK[k] = tangent;
+            if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
+            const double dev = ev - epsV[k];
+            dEpsV[k] = dev;
+            epsV[k] = ev;
             const double rate = dev * invDt;
             double q = 0.0;
             if (rate < 0.0) {
                 q = -m.density * rate * (cq2d2 * rate - cld * m.c0);
-                s.max[0] = std::max(s.max[0], -rate);
-                s.sum[1] += q * rate * a.volume0[k];
+                maxRate = std::max(maxRate, -rate);
+                viscPower += q * rate * volume0[k];
             }
-            a.viscQ[k] = q;
-            a.sigmaM[k] = m.response.stress(ev) + q;
+            viscQ[k] = q;
+            sigmaM[k] = m.response.stress(ev) + q;
             if (ev <= -1.0 && s.other < 0) s.other = static_cast<std::int64_t>(k);
-            if (m.response.capped(ev) && !a.cappedOnce[k]) {
-                a.cappedOnce[k] = 1;
+            if (m.response.capped(ev) && !cappedOnce[k]) {
+                cappedOnce[k] = 1;
                 if (s.first < 0) s.first = static_cast<std::int64_t>(k);
                 ++s.count;
             }
@@ -510,14 +658,18 @@ void Simulation::stageAutomatonVolume() {
             const double det = f0 * c00 + f1 * c01 + f2 * c02;
             const double tr = f0 + f3 + f5;
             if (!(std::abs(det) > 1e-6 * tr * tr * tr)) {
-                a.exx[k] = a.eyy[k] = a.exy[k] = NAN;
+                exx[k] = eyy[k] = exy[k] = NAN;
                 continue;
             }
             const double c11 = f0 * f5 - f2 * f2, c12 = f1 * f2 - f0 * f4, c22 = f0 * f3 - f1 * f1;
-            a.exx[k] = (c00 * f6 + c01 * f7 + c02 * f8) / det;
-            a.eyy[k] = (c01 * f6 + c11 * f7 + c12 * f8) / det;
-            a.exy[k] = (c02 * f6 + c12 * f7 + c22 * f8) / det;
+            exx[k] = (c00 * f6 + c01 * f7 + c02 * f8) / det;
+            eyy[k] = (c01 * f6 + c11 * f7 + c12 * f8) / det;
+            exy[k] = (c02 * f6 + c12 * f7 + c22 * f8) / det;
         }
+        s.sum[0] = fadeWork;
+        s.sum[1] = viscPower;
+        s.max[0] = maxRate;
+        s.max[1] = maxStiff;
     });
     double maxRate = 0.0, viscPower = 0.0, maxTangent = 0.0;
     std::int64_t collapsed = -1;
@@ -552,52 +704,83 @@ void Simulation::stageAutomatonVolume() {
 void Simulation::stagePairTrialStress() {
     auto& p = pairs;
     const auto& a = automata;
-    const double vol = config.manyBody ? kThird : 0.0;
-    const double h = config.hourglass;
     forBlocks(p.size(), [&](BlockSums&, std::size_t begin, std::size_t end) {
+        // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
+        const double vol = config.manyBody ? kThird : 0.0;
+        const double h = config.hourglass;
+        const double* __restrict shear = shear_.data();
+        const std::int32_t* __restrict pi = p.i.data();
+        const std::int32_t* __restrict pj = p.j.data();
+        const PairState* __restrict state = p.state.data();
+        const std::uint8_t* __restrict active = p.active.data();
+        const double* __restrict area = p.area.data();
+        const double* __restrict q0i = p.q0i.data();
+        const double* __restrict q0j = p.q0j.data();
+        const double* __restrict pqi = p.qi.data();
+        const double* __restrict pqj = p.qj.data();
+        const double* __restrict pnx = p.nx.data();
+        const double* __restrict pny = p.ny.data();
+        const double* __restrict dEpsI = p.dEpsI.data();
+        const double* __restrict dEpsJ = p.dEpsJ.data();
+        const double* __restrict dGamI = p.dGamI.data();
+        const double* __restrict dGamJ = p.dGamJ.data();
+        double* __restrict sI = p.sI.data();
+        double* __restrict sJ = p.sJ.data();
+        double* __restrict tauI = p.tauI.data();
+        double* __restrict tauJ = p.tauJ.data();
+        double* __restrict pathI = p.pathI.data();
+        double* __restrict pathJ = p.pathJ.data();
+        double* __restrict hgI = p.hgI.data();
+        double* __restrict hgJ = p.hgJ.data();
+        const double* __restrict dEpsV = a.dEpsV.data();
+        const double* __restrict exx = a.exx.data();
+        const double* __restrict eyy = a.eyy.data();
+        const double* __restrict exy = a.exy.data();
+        const double* __restrict tangentK = a.tangentK.data();
         for (std::size_t k = begin; k < end; ++k) {
-            if (!p.active[k] || p.state[k] != PairState::Linked) p.pathI[k] = p.pathJ[k] = 0.0;
-            if (!p.active[k]) {
-                p.hgI[k] = p.hgJ[k] = 0.0;
+            const bool linked = state[k] == PairState::Linked;
+            if (!active[k] || !linked) pathI[k] = pathJ[k] = 0.0;
+            if (!active[k]) {
+                hgI[k] = hgJ[k] = 0.0;
                 continue;
             }
-            const std::int32_t i = p.i[k], j = p.j[k];
-            const double Gi = materials[a.material[i]].shearModulus;
-            const double Gj = materials[a.material[j]].shearModulus;
-            const double dsI = 2.0 * Gi * (p.dEpsI[k] - vol * a.dEpsV[i]);
-            const double dsJ = 2.0 * Gj * (p.dEpsJ[k] - vol * a.dEpsV[j]);
-            const bool linked = p.state[k] == PairState::Linked;
+            const std::int32_t i = pi[k], j = pj[k];
+            const double Gi = shear[i];
+            const double Gj = shear[j];
+            const double dsI = 2.0 * Gi * (dEpsI[k] - vol * dEpsV[i]);
+            const double dsJ = 2.0 * Gj * (dEpsJ[k] - vol * dEpsV[j]);
+            const double sIOld = sI[k], sJOld = sJ[k], tauIOld = tauI[k], tauJOld = tauJ[k];
             if (linked) {
                 // The work of s on the eps_v/3 part of the side's strain (the out-of-plane
                 // deviator of plane strain), and of tau over the arm's change: Delta gamma is
                 // Delta l over the current arms q (PHYSICS.md 2.2), the work S q tau Delta gamma,
                 // of which (s^2 + tau^2)/4G over S q0 holds S q0 tau Delta gamma.
-                const double S = p.area[k];
-                p.pathI[k] += S * (vol * p.q0i[k] * (p.sI[k] + 0.5 * dsI) * a.dEpsV[i] +
-                                   (p.qi[k] - p.q0i[k]) * (p.tauI[k] + Gi * p.dGamI[k]) * p.dGamI[k]);
-                p.pathJ[k] += S * (vol * p.q0j[k] * (p.sJ[k] + 0.5 * dsJ) * a.dEpsV[j] +
-                                   (p.qj[k] - p.q0j[k]) * (p.tauJ[k] + Gj * p.dGamJ[k]) * p.dGamJ[k]);
+                const double S = area[k];
+                pathI[k] += S * (vol * q0i[k] * (sIOld + 0.5 * dsI) * dEpsV[i] +
+                                 (pqi[k] - q0i[k]) * (tauIOld + Gi * dGamI[k]) * dGamI[k]);
+                pathJ[k] += S * (vol * q0j[k] * (sJOld + 0.5 * dsJ) * dEpsV[j] +
+                                 (pqj[k] - q0j[k]) * (tauJOld + Gj * dGamJ[k]) * dGamJ[k]);
             }
-            p.sI[k] += dsI;
-            p.sJ[k] += dsJ;
-            p.tauI[k] += 2.0 * Gi * p.dGamI[k];
-            p.tauJ[k] += 2.0 * Gj * p.dGamJ[k];
+            sI[k] = sIOld + dsI;
+            sJ[k] = sJOld + dsJ;
+            tauI[k] = tauIOld + 2.0 * Gi * dGamI[k];
+            tauJ[k] = tauJOld + 2.0 * Gj * dGamJ[k];
             if (h <= 0.0) continue;
             if (!linked) {
-                p.hgI[k] = p.hgJ[k] = 0.0;
+                hgI[k] = hgJ[k] = 0.0;
                 continue;
             }
-            const double nx = p.nx[k], ny = p.ny[k];
+            const double nx = pnx[k], ny = pny[k];
             const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
             // h K' (eps - n.E.n) of the side of automaton id with central strain e (0 without a
             // fit).
             auto side = [&](std::int32_t id, double e) {
-                if (std::isnan(a.exx[id])) return 0.0;
-                const double fitted = gx * a.exx[id] + gy * a.eyy[id] + gxy * a.exy[id];
-                return h * a.tangentK[id] * (e - fitted);
+                if (std::isnan(exx[id])) return 0.0;
+                const double fitted = gx * exx[id] + gy * eyy[id] + gxy * exy[id];
+                return h * tangentK[id] * (e - fitted);
             };
-            p.hgI[k] = side(i, p.qi[k] / p.q0i[k] - 1.0);
-            p.hgJ[k] = side(j, p.qj[k] / p.q0j[k] - 1.0);
+            hgI[k] = side(i, pqi[k] / q0i[k] - 1.0);
+            hgJ[k] = side(j, pqj[k] / q0j[k] - 1.0);
         }
     });
 }
@@ -611,14 +794,14 @@ namespace {
 template <class ForEach>
 void homogeniseOne(const Pairs& p, Automata& a, std::size_t k, ForEach&& forEach) {
     double dxx = 0.0, dyy = 0.0, dxy = 0.0;
-    forEach([&](std::size_t q, bool sideJ) {
+    // w: the side's S q0 / Omega0 (Simulation::latWeight_, computed where the lists are built).
+    forEach([&](std::size_t q, bool sideJ, double w) {
         // Linked pairs only: a contact's s and tau are the state of its contact law (capped at the
         // overlap's elastic force and by friction), not part of the automaton's stress.
         if (!p.active[q] || p.state[q] != PairState::Linked) return;
         const double nx = p.nx[q], ny = p.ny[q], tx = -ny, ty = nx;
         const double nnxx = nx * nx, nnyy = ny * ny, nnxy = nx * ny;
         const double ntxx = nx * tx, ntyy = ny * ty, ntxy = 0.5 * (nx * ty + ny * tx);
-        const double w = p.area[q] * (sideJ ? p.q0j[q] : p.q0i[q]) / a.volume0[k];
         const double s = sideJ ? p.sJ[q] : p.sI[q], tau = sideJ ? p.tauJ[q] : p.tauI[q];
         dxx += w * (s * nnxx + tau * ntxx);
         dyy += w * (s * nnyy + tau * ntyy);
@@ -721,112 +904,166 @@ double Simulation::returnDissipation(std::size_t k, double M) const {
 void Simulation::stagePairForces2D() {
     auto& a = automata;
     auto& p = pairs;
-    const double mu = config.friction;
-    const double zeta = config.viscosity.shear;
-    const bool plastic = config.plasticity, fracture = config.fracture;
     const std::size_t lattice = latticePairs_;
     if (brokeNow_.size() < lattice) brokeNow_.assign(lattice, 0);
     const std::size_t nb = forBlocks(p.size(), [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        // Locals and restrict pointers, as in stagePairKinematics2D (the same operations). state
+        // and active are read by hourglassSideEnergy too: plain pointers.
+        const double mu = config.friction;
+        const double zeta = config.viscosity.shear;
+        const bool plastic = config.plasticity, fracture = config.fracture;
+        const bool manyBody = config.manyBody;
+        const double dt = dt_;
+        const MaterialModel* const mat = materials.data();
+        const double* __restrict impedance = impedance_.data();
+        std::uint8_t* __restrict brokeNow = brokeNow_.data();
+        const std::int32_t* __restrict pi = p.i.data();
+        const std::int32_t* __restrict pj = p.j.data();
+        PairState* const state = p.state.data();
+        std::uint8_t* const active = p.active.data();
+        const double* __restrict area = p.area.data();
+        const double* __restrict r0 = p.r0.data();
+        const double* __restrict pr = p.r.data();
+        const double* __restrict q0i = p.q0i.data();
+        const double* __restrict q0j = p.q0j.data();
+        const double* __restrict pqi = p.qi.data();
+        const double* __restrict pqj = p.qj.data();
+        const double* __restrict pnx = p.nx.data();
+        const double* __restrict pny = p.ny.data();
+        const double* __restrict hgI = p.hgI.data();
+        const double* __restrict hgJ = p.hgJ.data();
+        const double* __restrict slipRate = p.slipRate.data();
+        const double* __restrict dGamI = p.dGamI.data();
+        const double* __restrict dGamJ = p.dGamJ.data();
+        double* __restrict sI = p.sI.data();
+        double* __restrict sJ = p.sJ.data();
+        double* __restrict tauI = p.tauI.data();
+        double* __restrict tauJ = p.tauJ.data();
+        double* __restrict pathI = p.pathI.data();
+        double* __restrict pathJ = p.pathJ.data();
+        double* __restrict psigma = p.sigma.data();
+        double* __restrict ptau = p.tau.data();
+        double* __restrict pfx = p.fx.data();
+        double* __restrict pfy = p.fy.data();
+        double* __restrict torqueI = p.torqueI.data();
+        double* __restrict torqueJ = p.torqueJ.data();
+        const double* __restrict sigmaM = a.sigmaM.data();
+        const double* __restrict returnFactor = a.returnFactor.data();
+        const double* __restrict xi = a.xi.data();
+        const double* __restrict epsP = a.epsP.data();
+        const double* __restrict vonMises = a.vonMises.data();
+        const double* __restrict tangentK = a.tangentK.data();
+        const std::uint16_t* __restrict material = a.material.data();
+        // sideStress(k, false) + sideStress(k, true), halved: sigma_m + s (s alone without the
+        // many-body term) plus the hourglass part, per side.
+        auto central = [&](std::size_t k, std::int32_t i, std::int32_t j) {
+            return 0.5 * (((manyBody ? sigmaM[i] + sI[k] : sI[k]) + hgI[k]) +
+                          ((manyBody ? sigmaM[j] + sJ[k] : sJ[k]) + hgJ[k]));
+        };
         double dashPower = 0.0;
         for (std::size_t k = begin; k < end; ++k) {
-            if (!p.active[k]) {
-                p.sigma[k] = p.tau[k] = 0.0;
+            if (!active[k]) {
+                psigma[k] = ptau[k] = 0.0;
                 continue;
             }
-            const std::int32_t i = p.i[k], j = p.j[k];
-            const MaterialModel& mi = materials[a.material[i]];
-            const MaterialModel& mj = materials[a.material[j]];
-            if (p.state[k] == PairState::Linked) {
+            const std::int32_t i = pi[k], j = pj[k];
+            const MaterialModel& mi = mat[material[i]];
+            const MaterialModel& mj = mat[material[j]];
+            bool sigmaKnown = false; // the fracture test's sigma is the force's where nothing broke
+            double sigma = 0.0;
+            if (state[k] == PairState::Linked) {
                 if (plastic) {
-                    const double Mi = a.returnFactor[i], Mj = a.returnFactor[j];
-                    p.sI[k] *= Mi;
-                    p.tauI[k] *= Mi;
-                    p.sJ[k] *= Mj;
-                    p.tauJ[k] *= Mj;
+                    const double Mi = returnFactor[i], Mj = returnFactor[j];
+                    sI[k] *= Mi;
+                    tauI[k] *= Mi;
+                    sJ[k] *= Mj;
+                    tauJ[k] *= Mj;
                     // The whole deviator scales by M, the path share of the side's energy too.
-                    p.pathI[k] *= Mi * Mi;
-                    p.pathJ[k] *= Mj * Mj;
+                    pathI[k] *= Mi * Mi;
+                    pathJ[k] *= Mj * Mj;
                 }
                 if (fracture && k < lattice) {
-                    const double weakest = std::min(a.xi[i], a.xi[j]);
-                    const double sigma = 0.5 * (sideStress(k, false) + sideStress(k, true));
+                    const double weakest = std::min(xi[i], xi[j]);
+                    sigma = central(k, i, j);
+                    sigmaKnown = true;
                     const double st = std::min(mi.tensileStrength, mj.tensileStrength);
                     const double ef = std::min(mi.failureStrain, mj.failureStrain);
                     const double sc = std::min(mi.compressiveStrength, mj.compressiveStrength);
                     bool broken = st > 0.0 && sigma >= st * weakest;
-                    broken = broken || (ef > 0.0 && 0.5 * (a.epsP[i] + a.epsP[j]) >= ef * weakest);
+                    broken = broken || (ef > 0.0 && 0.5 * (epsP[i] + epsP[j]) >= ef * weakest);
                     if (!broken && sc > 0.0) {
                         const double alpha = st > 0.0 ? sc / st : 1.0;
-                        const double eq = 0.5 * (alpha + 1.0) * 0.5 * (a.vonMises[i] + a.vonMises[j]) +
-                                          1.5 * (alpha - 1.0) * 0.5 * (a.sigmaM[i] + a.sigmaM[j]);
+                        const double eq = 0.5 * (alpha + 1.0) * 0.5 * (vonMises[i] + vonMises[j]) +
+                                          1.5 * (alpha - 1.0) * 0.5 * (sigmaM[i] + sigmaM[j]);
                         broken = eq >= sc * weakest;
                     }
                     if (broken) {
-                        brokeNow_[k] = 1;
+                        brokeNow[k] = 1;
                         ++s.count;
                         // Its stored energy is released: the sides' (with their path shares) and the
                         // hourglass terms' (which still act in this step's force, then vanish).
-                        s.sum[1] += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], mi.shearModulus) +
-                                                 p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus)) +
-                                    p.pathI[k] + p.pathJ[k] + hourglassSideEnergy(k);
-                        p.state[k] = PairState::Unlinked;
-                        p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-                        p.pathI[k] = p.pathJ[k] = 0.0;
-                        if (p.r[k] >= p.r0[k]) { // open: no compression to carry
-                            p.active[k] = 0;
-                            p.sigma[k] = p.tau[k] = 0.0;
+                        s.sum[1] += area[k] * (q0i[k] * sideEnergyDensity(sI[k], tauI[k], mi.shearModulus) +
+                                               q0j[k] * sideEnergyDensity(sJ[k], tauJ[k], mj.shearModulus)) +
+                                    pathI[k] + pathJ[k] + hourglassSideEnergy(k);
+                        state[k] = PairState::Unlinked;
+                        sI[k] = sJ[k] = tauI[k] = tauJ[k] = 0.0;
+                        pathI[k] = pathJ[k] = 0.0;
+                        sigmaKnown = false;
+                        if (pr[k] >= r0[k]) { // open: no compression to carry
+                            active[k] = 0;
+                            psigma[k] = ptau[k] = 0.0;
                             continue;
                         }
                     }
                 }
             }
-            double sigma = 0.5 * (sideStress(k, false) + sideStress(k, true));
-            double tau = 0.5 * (p.tauI[k] + p.tauJ[k]);
-            if (p.state[k] != PairState::Linked) {
+            if (!sigmaKnown) sigma = central(k, i, j);
+            double tau = 0.5 * (tauI[k] + tauJ[k]);
+            if (state[k] != PairState::Linked) {
                 // Compression only; and never more than an elastic uniaxial strain of the
                 // contact's own overlap would give, M' (h / r0) with M' = K'(eps_v) + 4G/3
                 // [CHOICE]: the automata's pressure then cannot jump onto a contact the moment it
                 // closes (at 1.5 km/s that impulse drove the rod-plate interface unstable).
-                const double stiff = 0.5 * (a.tangentK[i] + a.tangentK[j] +
+                const double stiff = 0.5 * (tangentK[i] + tangentK[j] +
                                             4.0 * (mi.shearModulus + mj.shearModulus) / 3.0);
-                const double h = p.r[k] - p.r0[k];
-                const double capped = std::min(std::max(sigma, stiff * h / p.r0[k]), 0.0);
+                const double h = pr[k] - r0[k];
+                const double capped = std::min(std::max(sigma, stiff * h / r0[k]), 0.0);
                 if (capped != sigma) {
                     // Keep the sides consistent with the force the contact carries, so that s does
                     // not grow without bound behind the cap (it would count as stored and plastic
                     // energy).
                     const double shift = capped - sigma;
-                    p.sI[k] += shift;
-                    p.sJ[k] += shift;
+                    sI[k] += shift;
+                    sJ[k] += shift;
                     sigma = capped;
                 }
                 // The tangential force at the start of the step (the sides before this step's
                 // trial), for the friction work below.
-                const double tauOld = tau - (mi.shearModulus * p.dGamI[k] + mj.shearModulus * p.dGamJ[k]);
+                const double tauOld = tau - (mi.shearModulus * dGamI[k] + mj.shearModulus * dGamJ[k]);
                 const double cap = mu * -sigma;
                 if (std::abs(tau) > cap) {
                     const double f = std::abs(tau) > 0.0 ? cap / std::abs(tau) : 0.0;
-                    p.tauI[k] *= f;
-                    p.tauJ[k] *= f;
+                    tauI[k] *= f;
+                    tauJ[k] *= f;
                     tau *= f;
                 }
                 // Friction: the work of a contact's tangential force over the slip (velocity
                 // Verlet's trapezoid). A contact stores nothing (energy()): what its tangential
                 // spring takes up before it slides is given back only while it stays closed, and
                 // is lost when it opens.
-                s.sum[2] += p.area[k] * 0.5 * (tauOld + tau) * p.slipRate[k] * dt_;
+                s.sum[2] += area[k] * 0.5 * (tauOld + tau) * slipRate[k] * dt;
             }
-            const double damp = zeta * 0.5 * (impedance_[a.material[i]] + impedance_[a.material[j]]) *
-                                p.slipRate[k];
-            dashPower += damp * p.slipRate[k] * p.area[k];
+            const double damp = zeta * 0.5 * (impedance[material[i]] + impedance[material[j]]) *
+                                slipRate[k];
+            dashPower += damp * slipRate[k] * area[k];
             tau += damp;
-            p.sigma[k] = sigma;
-            p.tau[k] = tau;
-            const double S = p.area[k];
-            p.fx[k] = S * (sigma * p.nx[k] - tau * p.ny[k]);
-            p.fy[k] = S * (sigma * p.ny[k] + tau * p.nx[k]);
-            p.torqueI[k] = p.qi[k] * S * tau;
-            p.torqueJ[k] = p.qj[k] * S * tau;
+            psigma[k] = sigma;
+            ptau[k] = tau;
+            const double S = area[k];
+            pfx[k] = S * (sigma * pnx[k] - tau * pny[k]);
+            pfy[k] = S * (sigma * pny[k] + tau * pnx[k]);
+            torqueI[k] = pqi[k] * S * tau;
+            torqueJ[k] = pqj[k] * S * tau;
         }
         s.sum[0] = dashPower;
     });
@@ -865,52 +1102,70 @@ void Simulation::stagePairForces2D() {
 void Simulation::stageHalfKickBoundaries2D() {
     auto& a = automata;
     const auto& p = pairs;
-    const double h = 0.5 * dt_;
     const double dt = dt_;
     const std::size_t n = a.size();
-    const double kappa = config.edgeDamping;
-    const double d0 = config.referenceSize;
-    const double edgeArea = 0.5 * std::sqrt(3.0) * config.referenceSize; // row spacing x 1 m
     // sum[0]: energy removed at the edges; count: non-finite automata.
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
+        const double h = 0.5 * dt_;
+        const double kappa = config.edgeDamping;
+        const double d0 = config.referenceSize;
+        const double edgeArea = 0.5 * std::sqrt(3.0) * config.referenceSize; // row spacing x 1 m
+        const Incidence inc = incidence();
+        const std::uint8_t* __restrict active = p.active.data();
+        const double* __restrict pfx = p.fx.data();
+        const double* __restrict pfy = p.fy.data();
+        const double* __restrict torqueI = p.torqueI.data();
+        const double* __restrict torqueJ = p.torqueJ.data();
+        const std::uint8_t* __restrict edge = a.edge.data();
+        const double* __restrict invMassX = a.invMassX.data();
+        const double* __restrict invMassY = a.invMassY.data();
+        const double* __restrict invInertia = a.invInertia.data();
+        const double* __restrict mass = a.mass.data();
+        double* __restrict afx = a.fx.data();
+        double* __restrict afy = a.fy.data();
+        double* __restrict atorque = a.torque.data();
+        double* __restrict vx = a.vx.data();
+        double* __restrict vy = a.vy.data();
+        double* __restrict omega = a.omega.data();
         for (std::size_t k = begin; k < end; ++k) {
             double fx = 0.0, fy = 0.0, torque = 0.0;
-            forEachPairOf(k, [&](std::size_t q, bool sideJ) {
-                if (!p.active[q]) return;
+            inc.forEach(k, [&](std::size_t q, bool sideJ) {
+                if (!active[q]) return;
                 if (sideJ) {
-                    fx -= p.fx[q];
-                    fy -= p.fy[q];
-                    torque += p.torqueJ[q];
+                    fx -= pfx[q];
+                    fy -= pfy[q];
+                    torque += torqueJ[q];
                 } else {
-                    fx += p.fx[q];
-                    fy += p.fy[q];
-                    torque += p.torqueI[q];
+                    fx += pfx[q];
+                    fy += pfy[q];
+                    torque += torqueI[q];
                 }
             });
-            if (a.edge[k] & kEdgeAbsorbing) {
+            if (edge[k] & kEdgeAbsorbing) {
                 const MaterialModel& m = materials[a.material[k]];
                 const double cl = std::sqrt((m.response.K + 4.0 * m.shearModulus / 3.0) / m.density);
-                const double ax = -m.density * cl * edgeArea * a.vx[k];
-                const double ay = -m.density * m.shearSpeed() * edgeArea * a.vy[k];
+                const double ax = -m.density * cl * edgeArea * vx[k];
+                const double ay = -m.density * m.shearSpeed() * edgeArea * vy[k];
                 fx += ax;
                 fy += ay;
-                s.sum[0] -= (ax * a.vx[k] + ay * a.vy[k]) * dt;
+                s.sum[0] -= (ax * vx[k] + ay * vy[k]) * dt;
             }
-            a.fx[k] = fx;
-            a.fy[k] = fy;
-            a.torque[k] = torque;
-            a.vx[k] += h * fx * a.invMassX[k];
-            a.vy[k] += h * fy * a.invMassY[k];
-            a.omega[k] += h * torque * a.invInertia[k];
-            if (a.edge[k] & kEdgeDamped) {
-                const double v = a.vx[k];
-                a.vx[k] = (1.0 - kappa) * v;
-                s.sum[0] += 0.5 * a.mass[k] * (v * v - a.vx[k] * a.vx[k]);
+            afx[k] = fx;
+            afy[k] = fy;
+            atorque[k] = torque;
+            vx[k] += h * fx * invMassX[k];
+            vy[k] += h * fy * invMassY[k];
+            omega[k] += h * torque * invInertia[k];
+            if (edge[k] & kEdgeDamped) {
+                const double v = vx[k];
+                vx[k] = (1.0 - kappa) * v;
+                s.sum[0] += 0.5 * mass[k] * (v * v - vx[k] * vx[k]);
             }
             // Non-finite, or faster than any valid scene can make an automaton (kMaxSpeed): a
             // blow-up caught here, before its energies overflow into the outputs.
-            if (!(std::abs(a.vx[k]) <= kMaxSpeed && std::abs(a.vy[k]) <= kMaxSpeed &&
-                  std::abs(a.omega[k]) * d0 <= kMaxSpeed))
+            if (!(std::abs(vx[k]) <= kMaxSpeed && std::abs(vy[k]) <= kMaxSpeed &&
+                  std::abs(omega[k]) * d0 <= kMaxSpeed))
                 ++s.count;
         }
     });
@@ -932,7 +1187,8 @@ void Simulation::stageHalfKickBoundaries2D() {
                      std::isfinite(a.vx[k]) ? a.vy[k] : a.vx[k], time_ + dt_);
                 return;
             }
-            const double v = std::max({std::abs(a.vx[k]), std::abs(a.vy[k]), std::abs(a.omega[k]) * d0});
+            const double v = std::max({std::abs(a.vx[k]), std::abs(a.vy[k]),
+                                       std::abs(a.omega[k]) * config.referenceSize});
             if (v > top) {
                 top = v;
                 fastest = static_cast<std::int64_t>(k);
@@ -958,11 +1214,14 @@ void Simulation::buildIncidence() {
     nbrList_.assign(static_cast<std::size_t>(nbrStart_[n]), 0);
     latStart_ = nbrStart_;
     latList_.assign(nbrList_.size(), 0);
+    latWeight_.assign(nbrList_.size(), 0.0); // each entry's S q0 / Omega0 (homogeniseOne)
     std::vector<std::int32_t> fill(nbrStart_.begin(), nbrStart_.end() - 1);
     for (std::size_t k = 0; k < latticePairs_; ++k) {
         const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
         nbrList_[static_cast<std::size_t>(fill[i])] = p.j[k];
         nbrList_[static_cast<std::size_t>(fill[j])] = p.i[k];
+        latWeight_[static_cast<std::size_t>(fill[i])] = p.area[k] * p.q0i[k] / a.volume0[i];
+        latWeight_[static_cast<std::size_t>(fill[j])] = p.area[k] * p.q0j[k] / a.volume0[j];
         latList_[static_cast<std::size_t>(fill[i]++)] = static_cast<std::int32_t>(2 * k);
         latList_[static_cast<std::size_t>(fill[j]++)] = static_cast<std::int32_t>(2 * k + 1);
     }
@@ -978,6 +1237,8 @@ void Simulation::initialise2D() {
     impedance_.resize(materials.size()); // rho0 c_s per material, for the slip dashpot
     for (std::size_t m = 0; m < materials.size(); ++m)
         impedance_[m] = materials[m].density * materials[m].shearSpeed();
+    shear_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) shear_[k] = materials[a.material[k]].shearModulus;
     // Counted afresh, so that initialise() may be called again after the state was changed
     // through the API (a velocity field, a time-step factor).
     std::fill(a.linked0.begin(), a.linked0.end(), std::uint8_t{0});
@@ -1000,6 +1261,7 @@ void Simulation::initialise2D() {
     freshJ_.reserve(contactReserve);
     carried_.reserve(contactReserve);
     conList_.reserve(2 * contactReserve);
+    conWeight_.reserve(2 * contactReserve);
     candidates_.reserve(n);
     found_.reserve(contactReserve);
     foundPart_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));

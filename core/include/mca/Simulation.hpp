@@ -208,6 +208,8 @@ private:
     // Cell list of the contact search (cellHead_ is all -1 between searches).
     std::vector<std::int32_t> cellHead_, cellNext_, candidates_;
     std::vector<std::uint8_t> contactCandidate_; // free side, or a neighbour with one
+    std::vector<std::size_t> cellOfAutomaton_;   // scratch of a search: each automaton's cell
+    std::vector<std::uint8_t> candidateNow_;     // scratch of a search: isCandidate per automaton
     struct FoundContact {
         std::int32_t i, j;
         std::uint32_t offset; // neighbour cell of j seen from i, 0..8
@@ -227,10 +229,15 @@ private:
     // The pairs of each automaton in pair order (CSR; entry 2k + side, side 1 where it is j):
     // lattice pairs (fixed) and contacts (rebuilt with the contact list).
     std::vector<std::int32_t> latStart_, latList_, conStart_, conList_;
+    // Per entry: S q0 / Omega0 of that side, the homogenisation's weight (constant for the lattice).
+    std::vector<double> latWeight_, conWeight_;
     void buildIncidence();        // the lattice lists and the contact lists
     void buildContactIncidence(); // the contact lists alone, after a contact search
     template <class F> void forEachPairOf(std::size_t id, F&& f) const;
+    struct Incidence;               // the lists above as plain pointers (Simulation2D.cpp)
+    Incidence incidence() const;
     std::vector<double> impedance_; // per material: rho0 c_s, Pa s/m
+    std::vector<double> shear_;     // per automaton: its material's G, Pa (for the pair passes)
     // Per-block partial results of the passes: blocks of fixed size, so that sums are added in
     // the same order for any number of threads.
     struct alignas(64) BlockSums {

@@ -2,6 +2,7 @@
 // plate), fast enough for CI: the run perforates and slows and shortens the rod, the same seed
 // gives the same bits, the rod stays straight without strength scatter and bends with it, lips
 // rise above the entry face, and the energy balance closes.
+#include "CoarseScenes.hpp"
 #include "mca/PenetrationProbe.hpp"
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
@@ -17,13 +18,8 @@ using namespace mca;
 namespace {
 
 SceneDesc smallPenetration(bool scatter, std::uint64_t seed) {
-    SceneDesc s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/penetration.json");
-    s.solver.automatonSize = 1e-3;
+    SceneDesc s = coarsePenetration();
     s.solver.seed = seed;
-    s.penetration.plates.front().width = 0.06;
-    s.penetration.plates.front().thickness = 0.01;
-    s.penetration.rod.length = 0.04;
-    s.solver.endTime = 40e-6;
     s.output.historyInterval = 1e-6;
     for (auto& [name, m] : s.materials)
         if (!scatter) m.scatter = MaterialDesc::Scatter::None;

@@ -6,6 +6,7 @@
 // factor near 1 (stable at the default 0.3), the linear chain's Courant limit (stable at C = 0.95,
 // unstable at 1.05), and a 2D material without shear stiffness (G = 0 is allowed), which wrote
 // NaN energies from t = 0 and stopped at its first step before the fix.
+#include "CoarseScenes.hpp"
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
@@ -194,14 +195,9 @@ private slots:
         QFETCH(bool, inelastic);
         QFETCH(double, tolerance);
         SceneDesc s;
-        if (scene == "penetration") { // tst_Penetration's coarse scene
-            s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/penetration.json");
-            s.solver.automatonSize = 1e-3;
-            s.penetration.plates.front().width = 0.06;
-            s.penetration.plates.front().thickness = 0.01;
-            s.penetration.rod.length = 0.04;
+        if (scene == "penetration") {
+            s = coarsePenetration();
             s.penetration.rod.velocity = velocity;
-            s.solver.endTime = 40e-6;
         } else {
             s = loadScene(std::string(MCA_SOURCE_DIR) + "/resources/scenes/compression.json");
             s.compression.loading = scene == "shear" ? CompressionDesc::Loading::Shear

@@ -226,9 +226,7 @@ void Simulation::stageContactSearch() {
     };
     // Every automaton in the grid (lists in increasing automaton order), the search from the
     // candidates only. Each automaton's cell and whether it is a candidate are kept for the
-    // search and the clean-up (scratch sized once).
-    cellOfAutomaton_.resize(n);
-    candidateNow_.resize(n);
+    // search and the clean-up (scratch sized at initialise).
     for (std::size_t k = n; k-- > 0;) {
         const auto [cx, cy] = cellOf(k);
         const auto cell = static_cast<std::size_t>(cy * nxCells + cx);
@@ -1276,6 +1274,8 @@ void Simulation::initialise2D() {
     }
     xAtBuild_.assign(n, 0.0);
     yAtBuild_.assign(n, 0.0);
+    cellOfAutomaton_.assign(n, 0);
+    candidateNow_.assign(n, 0);
     brokeNow_.assign(latticePairs_, 0);
     blocks_.resize((latticePairs_ + contactReserve) / kBlock + 2);
     for (std::size_t k = 0; k < p.size(); ++k) {

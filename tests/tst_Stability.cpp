@@ -178,6 +178,32 @@ private slots:
     // contacts is a category of its own. Before (the energy above the yield surface booked, the
     // rest unbooked): shear compression -3.2 %, normal compression at 500 m/s +0.62 %, the elastic
     // penetration -0.78 %, the 500 m/s penetration -2.7 % (`mca bench stability` failed it).
+    // The contact law is conservative: its stress is the derivative of its energy density on every
+    // branch of the shock adiabat (linear in tension, eqs 6-7, the capped branch), for both
+    // materials of the penetration scene; zero at and beyond touching.
+    void contactLawIsConservative() {
+        auto sim = buildSimulation(coarsePenetration());
+        QVERIFY(sim->materials.size() >= 2);
+        for (const MaterialModel& m : sim->materials) {
+            QVERIFY(m.response.nonlinear);
+            QCOMPARE(m.contactStress(0.0), 0.0);
+            QCOMPARE(m.contactEnergy(1e-3), 0.0);
+            QCOMPARE(m.contactStress(1e-3), 0.0);
+            // Uniaxial strain: f(eps) + 4G eps/3, e.g. K eps + 4G eps/3 for a small strain.
+            const double small = -1e-6;
+            QVERIFY(std::abs(m.contactStress(small) / (small * (m.response.K + 4.0 * m.shearModulus / 3.0)) - 1.0) < 1e-5);
+            for (double eps : {-1e-3, -0.05, -0.2, 0.8 * m.response.epsCap, 1.5 * m.response.epsCap}) {
+                const double h = 1e-4 * std::abs(eps); // W loses digits to cancellation below ~1e-3
+                const double dW = (m.contactEnergy(eps + h) - m.contactEnergy(eps - h)) / (2.0 * h);
+                QVERIFY2(std::abs(dW / m.contactStress(eps) - 1.0) < 1e-5,
+                         qPrintable(QString("%1 at eps %2: dW/deps %3, stress %4")
+                                        .arg(m.name.c_str()).arg(eps).arg(dW).arg(m.contactStress(eps))));
+                QVERIFY(m.contactEnergy(eps) > 0.0);
+                QVERIFY(m.contactStress(eps) < m.contactStress(0.5 * eps)); // monotone
+            }
+        }
+    }
+
     void energyBalanceCloses_data() {
         QTest::addColumn<QString>("scene");
         QTest::addColumn<double>("velocity");
@@ -188,6 +214,10 @@ private slots:
         QTest::newRow("penetration elastic 1520 m/s") << "penetration" << 1520.0 << false << 4e-3;
         QTest::newRow("penetration 500 m/s") << "penetration" << 500.0 << true << 2e-2;
         QTest::newRow("penetration 1520 m/s") << "penetration" << 1520.0 << true << 1e-2;
+        // A contact force capped below what its overlap in eps_v stored created energy here:
+        // +2.7 % at 5000 m/s before the contacts got their own law (docs/physics-notes.md).
+        QTest::newRow("penetration 3000 m/s") << "penetration" << 3000.0 << true << 1e-2;
+        QTest::newRow("penetration 5000 m/s") << "penetration" << 5000.0 << true << 1e-2;
     }
     void energyBalanceCloses() {
         QFETCH(QString, scene);

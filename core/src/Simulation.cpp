@@ -285,7 +285,7 @@ EnergyBalance Simulation::energy() const {
             // that of tau over the arm's change from q0 (docs/physics-notes.md).
             e.elastic += p.pathI[k] + p.pathJ[k];
         }
-        e.elastic += hourglassEnergy();
+        e.elastic += hourglassEnergy() + contactEnergy();
     }
     e.viscous = viscousWork_;
     e.plastic = plasticWork_;
@@ -321,6 +321,14 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
         elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
     }
+    // A contact's energy, half to each side's body.
+    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
+        if (!p.active[k]) continue;
+        const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
+        const double half = 0.5 * p.area[k] * p.r0[k];
+        elastic[a.body[p.i[k]]] += half * materials[a.material[p.i[k]]].contactEnergy(eps);
+        elastic[a.body[p.j[k]]] += half * materials[a.material[p.j[k]]].contactEnergy(eps);
+    }
 }
 
 double Simulation::verletKineticTerm() const {
@@ -347,6 +355,21 @@ double Simulation::hourglassSideEnergy(std::size_t k) const {
         const double hg = side ? p.hgJ[k] : p.hgI[k];
         const double stiff = h * a.tangentK[static_cast<std::size_t>(id)];
         if (stiff > 0.0) e += 0.5 * p.area[k] * (side ? p.q0j[k] : p.q0i[k]) * hg * hg / stiff;
+    }
+    return e;
+}
+
+// What the contacts hold: S r0 times the mean of the two materials' contact energy densities at
+// eps = h/r0 (MaterialModel::contactEnergy; stagePairForces2D).
+double Simulation::contactEnergy() const {
+    const auto& p = pairs;
+    double e = 0.0;
+    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
+        if (!p.active[k]) continue;
+        const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
+        e += p.area[k] * p.r0[k] * 0.5 *
+             (materials[automata.material[p.i[k]]].contactEnergy(eps) +
+              materials[automata.material[p.j[k]]].contactEnergy(eps));
     }
     return e;
 }

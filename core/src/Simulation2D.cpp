@@ -536,7 +536,7 @@ void Simulation::sumPairVolumes() {
     auto& a = automata;
     const auto& p = pairs;
     std::fill(a.volSum.begin(), a.volSum.end(), 0.0);
-    for (std::size_t k = 0; k < p.size(); ++k) {
+    for (std::size_t k = 0; k < latticePairs_; ++k) {
         if (!p.active[k]) continue;
         a.volSum[p.i[k]] += p.area[k] * (p.qi[k] - p.q0i[k]);
         a.volSum[p.j[k]] += p.area[k] * (p.qj[k] - p.q0j[k]);
@@ -567,6 +567,7 @@ void Simulation::stageAutomatonVolume() {
         const double cld = config.viscosity.linear * d;
         const double invDt = 1.0 / dt_;
         const bool hourglass = config.hourglass > 0.0;
+        const std::size_t lattice = latticePairs_;
         const MaterialModel* const mat = materials.data();
         const Incidence inc = incidence();
         const PairState* __restrict state = p.state.data();
@@ -598,7 +599,8 @@ void Simulation::stageAutomatonVolume() {
             double vol = 0.0;
             double f0 = 0, f1 = 0, f2 = 0, f3 = 0, f4 = 0, f5 = 0, f6 = 0, f7 = 0, f8 = 0;
             inc.forEach(k, [&](std::size_t q, bool sideJ) {
-                if (!active[q]) return;
+                // The lattice's pairs, linked or broken; a contact keeps its own energy.
+                if (!active[q] || q >= lattice) return;
                 const double* __restrict qs = sideJ ? pqj : pqi;
                 const double* __restrict q0s = sideJ ? q0j : q0i;
                 vol += area[q] * (qs[q] - q0s[q]);
@@ -1015,25 +1017,42 @@ void Simulation::stagePairForces2D() {
                     }
                 }
             }
-            if (!sigmaKnown) sigma = central(k, i, j);
             double tau = 0.5 * (tauI[k] + tauJ[k]);
+            if (k >= lattice) {
+                // A contact found by the search (PHYSICS.md 3.3 [CHOICE]): the stress of the two
+                // materials in uniaxial strain at its own overlap, f(eps) + 4G eps/3 at
+                // eps = h/r0, their mean. A function of h alone, so it gives back what it took up
+                // (contactEnergy()); it starts from 0 when the contact closes, so the automata's
+                // pressure cannot jump onto it (at 1.5 km/s that impulse drove the rod-plate
+                // interface unstable); and its overlap is not in the automata's eps_v (a capped
+                // force with the overlap in eps_v created energy: 2.3 % of E0 at 5000 m/s).
+                const double eps = (pr[k] - r0[k]) / r0[k];
+                sigma = 0.5 * (mi.contactStress(eps) + mj.contactStress(eps));
+                sI[k] = sJ[k] = 0.0;
+            } else if (!sigmaKnown) {
+                sigma = central(k, i, j);
+            }
             if (state[k] != PairState::Linked) {
-                // Compression only; and never more than an elastic uniaxial strain of the
-                // contact's own overlap would give, M' (h / r0) with M' = K'(eps_v) + 4G/3
-                // [CHOICE]: the automata's pressure then cannot jump onto a contact the moment it
-                // closes (at 1.5 km/s that impulse drove the rod-plate interface unstable).
-                const double stiff = 0.5 * (tangentK[i] + tangentK[j] +
-                                            4.0 * (mi.shearModulus + mj.shearModulus) / 3.0);
-                const double h = pr[k] - r0[k];
-                const double capped = std::min(std::max(sigma, stiff * h / r0[k]), 0.0);
-                if (capped != sigma) {
-                    // Keep the sides consistent with the force the contact carries, so that s does
-                    // not grow without bound behind the cap (it would count as stored and plastic
-                    // energy).
-                    const double shift = capped - sigma;
-                    sI[k] += shift;
-                    sJ[k] += shift;
-                    sigma = capped;
+                if (k < lattice) {
+                    // A broken pair of the lattice keeps the central law (its overlap stays in
+                    // eps_v), compression only, and never more than an elastic uniaxial strain of
+                    // its own overlap would give, M' (h / r0) with M' = K'(eps_v) + 4G/3 [CHOICE]:
+                    // a pair that broke open and closes again does not take the automata's
+                    // pressure at once. The cap does less work than eps_v stores: it creates a
+                    // little energy (0.26 % of E0 at 5000 m/s; docs/physics-notes.md).
+                    const double stiff = 0.5 * (tangentK[i] + tangentK[j] +
+                                                4.0 * (mi.shearModulus + mj.shearModulus) / 3.0);
+                    const double h = pr[k] - r0[k];
+                    const double capped = std::min(std::max(sigma, stiff * h / r0[k]), 0.0);
+                    if (capped != sigma) {
+                        // Keep the sides consistent with the force the pair carries, so that s
+                        // does not grow without bound behind the cap (it would count as stored
+                        // and plastic energy).
+                        const double shift = capped - sigma;
+                        sI[k] += shift;
+                        sJ[k] += shift;
+                        sigma = capped;
+                    }
                 }
                 // The tangential force at the start of the step (the sides before this step's
                 // trial), for the friction work below.

@@ -36,6 +36,16 @@ struct MaterialModel {
     double compressiveStrength = 0.0;
     VolumeResponse response;
     double shearSpeed() const { return std::sqrt(shearModulus / density); } // c_s, m/s
+    // The normal stress of a contact at the strain eps = h/r0 of its own overlap: this material's
+    // stress in uniaxial strain, f(eps) + 4G eps/3, compression only (PHYSICS.md 3.3 [CHOICE],
+    // docs/physics-notes.md); and its energy density W(eps) + 2G eps^2/3 (J/m^3), whose
+    // derivative it is.
+    double contactStress(double eps) const {
+        return eps < 0.0 ? response.stress(eps) + 4.0 * shearModulus * eps / 3.0 : 0.0;
+    }
+    double contactEnergy(double eps) const {
+        return eps < 0.0 ? response.energy(eps) + 2.0 * shearModulus * eps * eps / 3.0 : 0.0;
+    }
 };
 
 struct Instability {
@@ -184,6 +194,7 @@ private:
     double hourglassSideEnergy(std::size_t k) const;
     double returnDissipation(std::size_t k, double M) const; // J, see the .cpp
     double hourglassEnergy() const; // over the linked pairs, J
+    double contactEnergy() const;   // over the contacts, J
 
     double time_ = 0.0;
     double dt_ = 0.0;

@@ -514,8 +514,8 @@ void tst_SceneIO::shippedScenes() {
     QCOMPARE(target.failureStrain, 1.0);
     const MaterialDesc& wha = pen.material("tungsten-heavy-alloy");
     QVERIFY(wha.scatter == MaterialDesc::Scatter::None);
-    QCOMPARE(wha.tensileStrength, 3e9);
-    QCOMPARE(wha.failureStrain, 1.0);
+    QCOMPARE(wha.tensileStrength, 3.5e9); // calibrated against Table 1 (docs/physics-notes.md)
+    QCOMPARE(wha.failureStrain, 1.3);
     QCOMPARE(wha.density, materialPresets().at("tungsten-heavy-alloy").density);
 }
 

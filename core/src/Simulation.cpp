@@ -321,13 +321,11 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
         elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
     }
-    // A contact's energy, half to each side's body.
+    // A contact's energy, each side's half to its body.
     for (std::size_t k = latticePairs_; k < p.size(); ++k) {
         if (!p.active[k]) continue;
-        const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
-        const double half = 0.5 * p.area[k] * p.r0[k];
-        elastic[a.body[p.i[k]]] += half * materials[a.material[p.i[k]]].contactEnergy(eps);
-        elastic[a.body[p.j[k]]] += half * materials[a.material[p.j[k]]].contactEnergy(eps);
+        elastic[a.body[p.i[k]]] += contactHalfEnergy(k, p.i[k]);
+        elastic[a.body[p.j[k]]] += contactHalfEnergy(k, p.j[k]);
     }
 }
 
@@ -359,18 +357,19 @@ double Simulation::hourglassSideEnergy(std::size_t k) const {
     return e;
 }
 
-// What the contacts hold: S r0 times the mean of the two materials' contact energy densities at
-// eps = h/r0 (MaterialModel::contactEnergy; stagePairForces2D).
+// What contact k holds is S r0 times the mean of its two materials' contact energy densities at
+// eps = h/r0 (MaterialModel::contactEnergy; stagePairForces2D): the half of automaton id's side.
+double Simulation::contactHalfEnergy(std::size_t k, std::int32_t id) const {
+    const auto& p = pairs;
+    const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
+    return 0.5 * p.area[k] * p.r0[k] * materials[automata.material[id]].contactEnergy(eps);
+}
+
 double Simulation::contactEnergy() const {
     const auto& p = pairs;
     double e = 0.0;
-    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
-        const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
-        e += p.area[k] * p.r0[k] * 0.5 *
-             (materials[automata.material[p.i[k]]].contactEnergy(eps) +
-              materials[automata.material[p.j[k]]].contactEnergy(eps));
-    }
+    for (std::size_t k = latticePairs_; k < p.size(); ++k)
+        if (p.active[k]) e += contactHalfEnergy(k, p.i[k]) + contactHalfEnergy(k, p.j[k]);
     return e;
 }
 

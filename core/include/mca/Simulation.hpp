@@ -195,6 +195,7 @@ private:
     double returnDissipation(std::size_t k, double M) const; // J, see the .cpp
     double hourglassEnergy() const; // over the linked pairs, J
     double contactEnergy() const;   // over the contacts, J
+    double contactHalfEnergy(std::size_t k, std::int32_t id) const; // side id's half of contact k, J
 
     double time_ = 0.0;
     double dt_ = 0.0;

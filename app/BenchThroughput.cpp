@@ -12,6 +12,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,67 @@ Result runCase(const Case& c, long long steps, int threads, bool fullContactSear
     r.hash = sim->stateHash();
     r.stages = sim->stages;
     return r;
+}
+
+// Quiet automata: how much of a run a skip of the automata no wave has reached could leave out.
+// Left out bit-identically, an automaton must be exactly in its reference state (at rest, at its
+// reference centre, eps_v = 0) with exactly zero force, which only the exact reference of
+// Simulation::takeLatticeReference gives (with r0 = d every pair starts with a round-off strain).
+// Counted before every step up to the scene's end time (or until none is left): automata at exact
+// rest, and automata slower than 1e-6 m/s (what a skip with a tolerance, not bit-identical, could
+// leave out). The saving is the fraction of the run's automaton-steps, the speed-up at most
+// 1/(1 - fraction).
+void quietBound(bool quick, int threads) {
+    struct Quiet {
+        const char* name;
+        Case c;
+    };
+    const std::vector<Quiet> cases = {
+        {"compression d=0.5mm", {"", "compression.json", {}, 0}},
+        {"compression d=0.25mm", {"", "compression.json", {"solver.automaton_size=0.25e-3"}, 0}},
+        {"penetration d=1mm", {"", "penetration.json", {"solver.automaton_size=1e-3"}, 0}},
+        {"penetration d=0.5mm", {"", "penetration.json", {}, 0}},
+    };
+    omp_set_num_threads(threads);
+    std::printf("\nquiet automata (exact reference r0 = |R_j - R_i|): the share of the run's automaton-steps\n"
+                "at exact rest (a bit-identical skip's most) and slower than 1e-6 m/s (a tolerance's)\n");
+    std::printf("%-22s %8s %10s %13s %11s %9s %11s %9s\n", "case", "automata", "run steps",
+                "rest gone at", "exact rest", "speedup", "< 1e-6 m/s", "speedup");
+    for (const Quiet& k : cases) {
+        const SceneDesc scene =
+            loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/" + k.c.scene, k.c.overrides);
+        auto sim = buildSimulation(scene);
+        sim->takeLatticeReference();
+        sim->initialise();
+        const Automata& a = sim->automata;
+        const std::size_t n = a.size();
+        double rest = 0.0, slow = 0.0;
+        long long restGone = -1;
+        const long long cap = quick ? 20 : std::numeric_limits<long long>::max();
+        while (sim->time() < scene.solver.endTime && sim->steps() < cap && !sim->stopped()) {
+            std::size_t r = 0, v = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                r += a.vx[i] == 0.0 && a.vy[i] == 0.0 && a.omega[i] == 0.0 && a.fx[i] == 0.0 &&
+                     a.fy[i] == 0.0 && a.torque[i] == 0.0 && a.x[i] == a.x0[i] && a.y[i] == a.y0[i] &&
+                     a.theta[i] == 0.0 && a.epsV[i] == 0.0;
+                v += a.vx[i] * a.vx[i] + a.vy[i] * a.vy[i] < 1e-12;
+            }
+            if (r == 0 && restGone < 0) restGone = sim->steps();
+            if (r == 0 && v == 0) break; // nothing quiet is left to count
+            rest += static_cast<double>(r);
+            slow += static_cast<double>(v);
+            sim->step();
+        }
+        // The steps of the whole run: those done, and the rest of the end time at the last dt.
+        const double runSteps = static_cast<double>(sim->steps()) +
+                                std::max(0.0, scene.solver.endTime - sim->time()) / sim->dt();
+        const double fr = rest / (runSteps * static_cast<double>(n));
+        const double fs = slow / (runSteps * static_cast<double>(n));
+        std::printf("%-22s %8zu %10.0f %13s %11.4f %9.3f %11.4f %9.3f\n", k.name, n, runSteps,
+                    restGone < 0 ? "-" : std::to_string(restGone).c_str(), fr, 1.0 / (1.0 - fr), fs,
+                    1.0 / (1.0 - fs));
+        std::fflush(stdout);
+    }
 }
 
 } // namespace
@@ -146,6 +208,7 @@ int throughput(const Options& o) {
                     a.hash == b.hash ? "yes" : "NO");
         std::fflush(stdout);
     }
+    quietBound(q, threadCounts.back());
     return allSame && skipsSame ? 0 : 1;
 }
 

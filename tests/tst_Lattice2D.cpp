@@ -121,6 +121,7 @@ private slots:
     void elasticWaveSpeeds();
     void helAndTwoWaves();
     void barBreaksAtTheCriterion();
+    void exactReferenceIsForceFreeAndTheStepLocal();
 };
 
 void tst_Lattice2D::latticeIdentities_data() {
@@ -364,5 +365,47 @@ void tst_Lattice2D::barBreaksAtTheCriterion() {
         if (sim->pairs.state[q] == PairState::Unlinked) QVERIFY(std::abs(sim->pairs.ny[q]) > 0.8);
 }
 
+
+// Simulation::takeLatticeReference: with r0 taken from the built positions (periodic centres put
+// inside the period) every automaton not driven starts with exactly zero force and strain. A driven
+// top then disturbs the specimen row by row: a step reads each neighbour's neighbours (the volume
+// gather, then the pair stresses), so an exactly undisturbed region loses at most two rows per step.
+// A global coupling (a sum over all automata feeding back, a seam pair with a round-off strain)
+// would disturb rows far away at once.
+void tst_Lattice2D::exactReferenceIsForceFreeAndTheStepLocal() {
+    SceneDesc s = specimen(5e-3, 20e-3, 100.0, 0.0);
+    s.compression.sides = CompressionDesc::Sides::Periodic;
+    s.solver.plasticity = true;
+    auto sim = buildSimulation(s);
+    sim->takeLatticeReference();
+    sim->initialise();
+    const Automata& a = sim->automata;
+    double top = -1.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a.boundary[k] == Boundary::Driven) {
+            top = std::max(top, a.y0[k]);
+            continue;
+        }
+        QVERIFY2(a.fx[k] == 0.0 && a.fy[k] == 0.0 && a.torque[k] == 0.0 && a.epsV[k] == 0.0,
+                 qPrintable(QString("automaton %1: force (%2, %3), eps_v %4 at t = 0")
+                                .arg(k).arg(a.fx[k]).arg(a.fy[k]).arg(a.epsV[k])));
+    }
+    QVERIFY(top > 0.0);
+    const double row = 0.5 * std::sqrt(3.0) * kD;
+    for (int n = 1; n <= 10; ++n) {
+        sim->step();
+        double lowest = top;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            const bool disturbed = a.vx[k] != 0.0 || a.vy[k] != 0.0 || a.omega[k] != 0.0 ||
+                                   a.fx[k] != 0.0 || a.fy[k] != 0.0 || a.torque[k] != 0.0 ||
+                                   a.x[k] != a.x0[k] || a.y[k] != a.y0[k] || a.epsV[k] != 0.0;
+            if (disturbed) lowest = std::min(lowest, a.y0[k]);
+        }
+        const double rows = (top - lowest) / row;
+        QVERIFY2(rows < 2.0 * n + 1e-6,
+                 qPrintable(QString("after %1 steps a row %2 below the driven one is disturbed").arg(n).arg(rows)));
+        QVERIFY2(rows > 0.5, qPrintable(QString("after %1 steps nothing below the driven row moved").arg(n)));
+    }
+}
 QTEST_APPLESS_MAIN(tst_Lattice2D)
 #include "tst_Lattice2D.moc"

@@ -212,7 +212,13 @@ void tst_Penetration::spacedArmourAndObliquity() {
     }
     const Outcome oblique = run(s);
     QVERIFY(!oblique.stopped);
-    QVERIFY(oblique.m.velocityDropRatio > two.m.velocityDropRatio); // a longer path through the plates
+    qInfo("velocity drop: %.4f normal, %.4f at 30 degrees", two.m.velocityDropRatio,
+          oblique.m.velocityDropRatio);
+    // A longer path through the plates.
+    QVERIFY2(oblique.m.velocityDropRatio > two.m.velocityDropRatio,
+             qPrintable(QString("oblique %1 <= normal %2")
+                            .arg(oblique.m.velocityDropRatio)
+                            .arg(two.m.velocityDropRatio)));
 }
 
 // PHYSICS.md 4.2: a Lysmer-Kuhlemeyer edge absorbs what a free edge reflects. A pulse of outward

@@ -1246,6 +1246,25 @@ void Simulation::buildIncidence() {
     buildContactIncidence();
 }
 
+void Simulation::takeLatticeReference() {
+    auto& a = automata;
+    auto& p = pairs;
+    // Centres inside the period first, as the drift keeps them (a periodic builder may put a centre
+    // on x = period, which the first drift moves to 0, changing its pairs' lengths by round-off).
+    const double w = config.periodicWidth;
+    for (std::size_t k = 0; k < a.size() && w > 0.0; ++k) {
+        if (a.x[k] < 0.0) a.x[k] += w;
+        else if (a.x[k] >= w) a.x[k] -= w;
+        a.x0[k] = a.x[k];
+    }
+    for (std::size_t k = 0; k < latticePairs_; ++k) {
+        const double dx = wrap(a.x[p.j[k]] - a.x[p.i[k]], config.periodicWidth);
+        const double dy = a.y[p.j[k]] - a.y[p.i[k]];
+        p.r0[k] = std::sqrt(dx * dx + dy * dy);
+        p.q0i[k] = p.q0j[k] = 0.5 * p.r0[k];
+    }
+}
+
 void Simulation::initialise2D() {
     auto& a = automata;
     auto& p = pairs;

@@ -155,6 +155,14 @@ public:
     // Number of contact (non-lattice) pairs currently in the pair list.
     std::size_t contactPairs() const { return pairs.size() - latticePairs_; }
     void setLatticePairCount(std::size_t n) { latticePairs_ = n; }
+    // Takes each lattice pair's reference length from the built positions, r0 = |R_j - R_i| computed
+    // exactly as the step computes it, with q0 = r0/2 on each side (periodic centres first put inside
+    // the period): the lattice then starts exactly unstrained, not with strains of round-off size
+    // against r0 = d, and an automaton no wave has reached feels exactly zero force. Call
+    // initialise() after it. Not used by the scene builders (it changes the bits of every run, and
+    // Table 1 was computed without it); `mca bench throughput` uses it to measure how much of a run
+    // a bit-identical skip of quiet automata could leave out (docs/performance.md).
+    void takeLatticeReference();
 
     // Called once after the state is built: forces at t = 0, first dt, initial energy.
     void initialise();

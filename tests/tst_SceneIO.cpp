@@ -207,7 +207,7 @@ const std::vector<ObjectKeys> kAcceptedKeys = {
     {"solver",
      {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
       "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
-      "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps"}},
+      "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps", "exact_reference"}},
     {"solver.viscosity", {"quadratic", "linear", "shear"}},
     {"output", {"history_interval", "profile_times"}},
 };
@@ -963,6 +963,8 @@ void tst_SceneIO::solverSwitchesAndSeed() {
         with({"solver.many_body=false", "solver.plasticity=false", "solver.fracture=false",
               "solver.friction=2", "solver.contact_skin=0.01", "solver.viscosity.shear=0"});
     QCOMPARE(d.manyBody, false);
+    QCOMPARE(with({}).exactReference, false);
+    QCOMPARE(with({"solver.exact_reference=true"}).exactReference, true);
     QCOMPARE(d.plasticity, false);
     QCOMPARE(d.fracture, false);
     QCOMPARE(d.friction, 2.0);

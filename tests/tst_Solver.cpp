@@ -61,6 +61,8 @@ private slots:
     void sameBitsForAnyThreadCount();
     void contactSearchSkipChangesNothing_data();
     void contactSearchSkipChangesNothing();
+    void quietSkipChangesNothing_data();
+    void quietSkipChangesNothing();
     void hashSeesAChange();
     void noAllocationInsideAStep();
 };
@@ -124,6 +126,70 @@ void tst_Solver::contactSearchSkipChangesNothing() {
 }
 
 // The hash can fail: one automaton moved by one ulp changes it.
+void tst_Solver::quietSkipChangesNothing_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::addColumn<int>("steps");
+    QTest::newRow("penetration 1 mm") << "penetration" << 400;
+    QTest::newRow("spaced armour 1 mm") << "spaced" << 400;
+    QTest::newRow("compression 0.25 mm") << "compression" << 300;
+}
+
+// With the exact reference (solver.exact_reference) the blocks of automata no disturbance has
+// reached are left out of the step (Config::skipQuiet); computing them gives the same bits, on one
+// thread and on two, state and energy bookkeeping. The skip must have left something out.
+void tst_Solver::quietSkipChangesNothing() {
+    QFETCH(QString, scene);
+    QFETCH(int, steps);
+    SceneDesc s;
+    if (scene == "penetration" || scene == "spaced") {
+        s = penetration(1520.0);
+        if (scene == "spaced") {
+            // The front plate's top rows share their blocks with the rear plate's bottom rows, far
+            // from the rod: only the contacts disturb them (disturbBlocksOfContacts).
+            s.penetration.plates.front().thickness = 0.01;
+            PlateDesc rear = s.penetration.plates.front();
+            rear.gap = 0.01;
+            s.penetration.plates.push_back(rear);
+        }
+    } else {
+        s = loadScene(MCA_SOURCE_DIR "/resources/scenes/compression.json");
+        s.compression.width = 0.02; // 4600 automata: every pass runs in parallel
+        s.solver.automatonSize = 0.25e-3;
+    }
+    s.solver.exactReference = true;
+    struct Result {
+        std::uint64_t hash;
+        EnergyBalance energy;
+        double leftOut; // automaton-steps left out
+    };
+    const auto go = [&](int threads, bool skip) {
+        omp_set_num_threads(threads);
+        auto sim = buildSimulation(s);
+        sim->config.skipQuiet = skip;
+        sim->initialise();
+        double leftOut = 0.0;
+        for (int k = 0; k < steps && !sim->stopped(); ++k) {
+            leftOut += static_cast<double>(sim->automataLeftOut());
+            sim->step();
+        }
+        omp_set_num_threads(1);
+        return Result{sim->stateHash(), sim->energy(), leftOut};
+    };
+    const Result all = go(1, false);
+    QCOMPARE(all.leftOut, 0.0);
+    for (const int threads : {1, 2}) {
+        const Result skip = go(threads, true);
+        QVERIFY2(skip.leftOut > 1000.0, qPrintable(QString("%1 automaton-steps left out").arg(skip.leftOut)));
+        QCOMPARE(skip.hash, all.hash);
+        QCOMPARE(skip.energy.kinetic, all.energy.kinetic);
+        QCOMPARE(skip.energy.elastic, all.energy.elastic);
+        QCOMPARE(skip.energy.plastic, all.energy.plastic);
+        QCOMPARE(skip.energy.fracture, all.energy.fracture);
+        QCOMPARE(skip.energy.viscous, all.energy.viscous);
+        QCOMPARE(skip.energy.damping, all.energy.damping);
+    }
+}
+
 void tst_Solver::hashSeesAChange() {
     auto sim = buildSimulation(penetration(1520.0));
     const std::uint64_t before = sim->stateHash();

@@ -162,7 +162,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
 }
 
 // Sizes every per-pair array to the number of pairs and sets the lattice geometry.
-void finishPairs(Simulation& sim, double d) {
+void finishPairs(Simulation& sim, double d, bool exactReference) {
     Pairs& p = sim.pairs;
     const std::size_t n = p.i.size();
     for (auto* v : p.doubleArrays()) v->assign(n, 0.0);
@@ -174,6 +174,7 @@ void finishPairs(Simulation& sim, double d) {
         p.q0i[k] = p.q0j[k] = 0.5 * d;
     }
     sim.setLatticePairCount(n);
+    if (exactReference) sim.takeLatticeReference();
 }
 
 std::uint16_t materialIndex(const SceneDesc& scene, Simulation& sim, const std::string& key) {
@@ -269,7 +270,7 @@ void buildCompression(const SceneDesc& scene, Simulation& sim) {
             " automata of solver.automaton_size = " + std::to_string(d) +
             " m; allowed: at least 4 (2 rows of 2)");
     addBody(sim, pts, mat, 0, d, period);
-    finishPairs(sim, d);
+    finishPairs(sim, d, scene.solver.exactReference);
     sim.bodyNames = {"specimen"};
 
     Automata& a = sim.automata;
@@ -364,7 +365,7 @@ void buildPenetration(const SceneDesc& scene, Simulation& sim) {
         a.vx[k] = rod.velocity * sa;
         a.vy[k] = -rod.velocity * ca;
     }
-    finishPairs(sim, d);
+    finishPairs(sim, d, scene.solver.exactReference);
     drawScatter(scene, sim);
     composeStages(sim, true, scene.solver.plasticity, scene.solver.fracture && anyFracture(sim));
 }

@@ -891,7 +891,8 @@ private:
         checkKeys(*solver, path,
                   {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
                    "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
-                   "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps"});
+                   "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps",
+                   "exact_reference"});
         const SolverDesc defaults;
         d.automatonSize =
             number(*solver, path, "automaton_size", kAutomatonSize, defaults.automatonSize);
@@ -913,6 +914,7 @@ private:
         d.timeStepUpdateInterval = integer(*solver, path, "time_step_update_interval",
                                            kUpdateInterval, defaults.timeStepUpdateInterval);
         d.manyBody = boolean(*solver, path, "many_body", defaults.manyBody);
+        d.exactReference = boolean(*solver, path, "exact_reference", defaults.exactReference);
         d.plasticity = boolean(*solver, path, "plasticity", defaults.plasticity);
         d.fracture = boolean(*solver, path, "fracture", defaults.fracture);
         d.friction = number(*solver, path, "friction", kFriction, defaults.friction);
@@ -1072,6 +1074,7 @@ std::string sceneToJson(const SceneDesc& scene) {
                      {"shear", d.viscosity.shear}}},
                    {"time_step_update_interval", d.timeStepUpdateInterval},
                    {"many_body", d.manyBody},
+                   {"exact_reference", d.exactReference},
                    {"plasticity", d.plasticity},
                    {"fracture", d.fracture},
                    {"friction", d.friction},

@@ -101,6 +101,7 @@ void Simulation::stageHalfKickDrift2D() {
     const double w = config.periodicWidth;
     const bool track = contactsBuilt_;
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && skipAutomata_[begin / kBlock]) return; // quiet (updateQuietSkip)
         // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
         const double hk = h, dtk = dt, wk = w;
         const bool trackk = track;
@@ -369,6 +370,7 @@ void Simulation::stageContactSearch() {
         }
     }
     buildContactIncidence();
+    if (quietTracking_) disturbBlocksOfContacts();
 }
 
 // sigma_i(j) (sideJ false) or sigma_j(i) (sideJ true): sigma_m + s, or s alone without the
@@ -396,6 +398,7 @@ void Simulation::stagePairKinematics2D() {
     auto& p = pairs;
     const auto& a = automata;
     forBlocks(p.size(), [&](BlockSums&, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && end <= latticePairs_ && skipPairs_[begin / kBlock]) return; // quiet
         // Everything the loops read through locals, the arrays through restrict pointers (they
         // never overlap): nothing is reloaded after each store or the atan2 call. The same
         // operations in the same order as written out: the same bits.
@@ -561,6 +564,7 @@ void Simulation::stageAutomatonVolume() {
     // max[1]: K'/rho of compressed automata; first: first newly capped automaton, count: how many;
     // other: first collapsed automaton.
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && skipAutomata_[begin / kBlock]) return; // quiet (updateQuietSkip)
         // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
         const double d = config.referenceSize;
         const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
@@ -705,6 +709,7 @@ void Simulation::stagePairTrialStress() {
     auto& p = pairs;
     const auto& a = automata;
     forBlocks(p.size(), [&](BlockSums&, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && end <= latticePairs_ && skipPairs_[begin / kBlock]) return; // quiet
         // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
         const double vol = config.manyBody ? kThird : 0.0;
         const double h = config.hourglass;
@@ -833,6 +838,7 @@ void Simulation::stageAutomatonStress() {
     const auto& p = pairs;
     const bool plastic = config.plasticity;
     const std::size_t nb = forBlocks(a.size(), [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && skipAutomata_[begin / kBlock]) return; // quiet (updateQuietSkip)
         for (std::size_t k = begin; k < end; ++k) {
             homogeniseOne(p, a, k, [&](auto&& f) { forEachPairOf(k, f); });
             if (!plastic) continue;
@@ -907,6 +913,7 @@ void Simulation::stagePairForces2D() {
     const std::size_t lattice = latticePairs_;
     if (brokeNow_.size() < lattice) brokeNow_.assign(lattice, 0);
     const std::size_t nb = forBlocks(p.size(), [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && end <= latticePairs_ && skipPairs_[begin / kBlock]) return; // quiet
         // Locals and restrict pointers, as in stagePairKinematics2D (the same operations). state
         // and active are read by hourglassSideEnergy too: plain pointers.
         const double mu = config.friction;
@@ -1123,6 +1130,7 @@ void Simulation::stageHalfKickBoundaries2D() {
     const std::size_t n = a.size();
     // sum[0]: energy removed at the edges; count: non-finite automata.
     const std::size_t nb = forBlocks(n, [&](BlockSums& s, std::size_t begin, std::size_t end) {
+        if (quietSkip_ && skipAutomata_[begin / kBlock]) return; // quiet (updateQuietSkip)
         // Locals and restrict pointers, as in stagePairKinematics2D (the same operations).
         const double h = 0.5 * dt_;
         const double kappa = config.edgeDamping;
@@ -1190,6 +1198,10 @@ void Simulation::stageHalfKickBoundaries2D() {
     for (std::size_t b = 0; b < nb; ++b) {
         dampingWork_ += blocks_[b].sum[0];
         finite &= blocks_[b].count == 0;
+    }
+    if (quietTracking_) {
+        noteDisturbed(quietFirstStep_);
+        quietFirstStep_ = false;
     }
     viscousWork_ += viscousPower_ * dt_;
     const double power = drivenPower();
@@ -1265,11 +1277,149 @@ void Simulation::takeLatticeReference() {
     }
 }
 
+// Quiet automata (Config::skipQuiet; docs/performance.md). A step moves an automaton only if it, a
+// neighbour or a neighbour's neighbour is off the reference state (the volume gather, then the pair
+// stresses read them), so a block of automata whose blocks within two block hops are all still
+// exactly as built would be computed to exactly the same values: it is left out. Exactly as built
+// (atReference) means at rest at its reference centre with zero force, eps_v and sigma_m, and every
+// pair of it linked, unstrained and unstressed; with r0 = d the round-off strains of the lattice
+// disturb every block in the first step, so this only ever skips with the exact reference
+// (takeLatticeReference). Disturbed is monotone; contacts disturb both their automata's blocks.
+void Simulation::setUpQuietSkip() {
+    const auto& p = pairs;
+    const std::size_t n = automata.size();
+    const std::size_t nb = (n + kBlock - 1) / kBlock;
+    const std::size_t np = (latticePairs_ + kBlock - 1) / kBlock;
+    disturbed_.assign(nb, 0);
+    skipAutomata_.assign(nb, 0);
+    nearDisturbed_.assign(nb, 0);
+    skipPairs_.assign(np, 0);
+    pairBlockLo_.assign(np, std::numeric_limits<std::int32_t>::max());
+    pairBlockHi_.assign(np, -1);
+    std::vector<std::vector<std::int32_t>> adjacent(nb);
+    for (std::size_t k = 0; k < latticePairs_; ++k) {
+        const auto bi = static_cast<std::int32_t>(static_cast<std::size_t>(p.i[k]) / kBlock);
+        const auto bj = static_cast<std::int32_t>(static_cast<std::size_t>(p.j[k]) / kBlock);
+        const std::size_t c = k / kBlock;
+        pairBlockLo_[c] = std::min({pairBlockLo_[c], bi, bj});
+        pairBlockHi_[c] = std::max({pairBlockHi_[c], bi, bj});
+        if (bi == bj) continue;
+        adjacent[static_cast<std::size_t>(bi)].push_back(bj);
+        adjacent[static_cast<std::size_t>(bj)].push_back(bi);
+    }
+    blockNbrStart_.assign(nb + 1, 0);
+    blockNbrList_.clear();
+    for (std::size_t b = 0; b < nb; ++b) {
+        auto& v = adjacent[b];
+        std::sort(v.begin(), v.end());
+        v.erase(std::unique(v.begin(), v.end()), v.end());
+        blockNbrList_.insert(blockNbrList_.end(), v.begin(), v.end());
+        blockNbrStart_[b + 1] = static_cast<std::int32_t>(blockNbrList_.size());
+    }
+    undisturbedBlocks_ = nb;
+    quietTracking_ = config.skipQuiet && nb > 0;
+    quietSkip_ = false;
+    quietFirstStep_ = true;
+}
+
+bool Simulation::atReference(std::size_t id) const {
+    const auto& a = automata;
+    const auto& p = pairs;
+    if (!(a.vx[id] == 0.0 && a.vy[id] == 0.0 && a.omega[id] == 0.0 && a.fx[id] == 0.0 &&
+          a.fy[id] == 0.0 && a.torque[id] == 0.0 && a.x[id] == a.x0[id] && a.y[id] == a.y0[id] &&
+          a.theta[id] == 0.0 && a.epsV[id] == 0.0 && a.dEpsV[id] == 0.0 && a.sigmaM[id] == 0.0 &&
+          a.epsP[id] == 0.0 && a.volOffset[id] == 0.0 && a.broken[id] == 0))
+        return false;
+    bool rest = true;
+    forEachPairOf(id, [&](std::size_t k, bool) {
+        rest = rest && k < latticePairs_ && p.state[k] == PairState::Linked && p.r[k] == p.r0[k] &&
+               p.qi[k] == p.q0i[k] && p.qj[k] == p.q0j[k] && p.sI[k] == 0.0 && p.sJ[k] == 0.0 &&
+               p.tauI[k] == 0.0 && p.tauJ[k] == 0.0 && p.hgI[k] == 0.0 && p.hgJ[k] == 0.0 &&
+               p.sigma[k] == 0.0 && p.tau[k] == 0.0 && p.dEpsI[k] == 0.0 && p.dEpsJ[k] == 0.0 &&
+               p.dGamI[k] == 0.0 && p.dGamJ[k] == 0.0;
+    });
+    return rest;
+}
+
+void Simulation::noteDisturbed(bool all) {
+    const std::size_t n = automata.size();
+    bool changed = false;
+    for (std::size_t b = 0; b < disturbed_.size(); ++b) {
+        // A block left out of this step is still as built: nothing to check.
+        if (disturbed_[b] || (!all && quietSkip_ && skipAutomata_[b])) continue;
+        for (std::size_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
+            if (atReference(k)) continue;
+            disturbed_[b] = 1;
+            --undisturbedBlocks_;
+            changed = true;
+            break;
+        }
+    }
+    if (changed || all) updateQuietSkip();
+}
+
+void Simulation::disturbBlocksOfContacts() {
+    const auto& p = pairs;
+    bool changed = false;
+    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
+        for (const std::int32_t id : {p.i[k], p.j[k]}) {
+            std::uint8_t& d = disturbed_[static_cast<std::size_t>(id) / kBlock];
+            if (d) continue;
+            d = 1;
+            --undisturbedBlocks_;
+            changed = true;
+        }
+    }
+    if (changed) updateQuietSkip();
+}
+
+std::size_t Simulation::automataLeftOut() const {
+    if (!quietSkip_) return 0;
+    const std::size_t n = automata.size();
+    std::size_t count = 0;
+    for (std::size_t b = 0; b < skipAutomata_.size(); ++b)
+        if (skipAutomata_[b]) count += std::min(n, (b + 1) * kBlock) - b * kBlock;
+    return count;
+}
+
+void Simulation::updateQuietSkip() {
+    const std::size_t nb = disturbed_.size();
+    quietSkip_ = false;
+    if (undisturbedBlocks_ == 0) { // everything is disturbed for good: stop tracking
+        quietTracking_ = false;
+        std::fill(skipAutomata_.begin(), skipAutomata_.end(), std::uint8_t{0});
+        std::fill(skipPairs_.begin(), skipPairs_.end(), std::uint8_t{0});
+        return;
+    }
+    // Two hops over the block graph: near (disturbed within one hop), then skip (no near block
+    // within one hop).
+    for (std::size_t b = 0; b < nb; ++b) {
+        bool near = disturbed_[b] != 0;
+        for (std::int32_t e = blockNbrStart_[b]; e < blockNbrStart_[b + 1] && !near; ++e)
+            near = disturbed_[static_cast<std::size_t>(blockNbrList_[e])] != 0;
+        nearDisturbed_[b] = near;
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+        bool near = nearDisturbed_[b] != 0;
+        for (std::int32_t e = blockNbrStart_[b]; e < blockNbrStart_[b + 1] && !near; ++e)
+            near = nearDisturbed_[static_cast<std::size_t>(blockNbrList_[e])] != 0;
+        skipAutomata_[b] = !near;
+        quietSkip_ = quietSkip_ || !near;
+    }
+    for (std::size_t c = 0; c < skipPairs_.size(); ++c) {
+        bool skip = pairBlockLo_[c] <= pairBlockHi_[c];
+        for (std::int32_t b = pairBlockLo_[c]; b <= pairBlockHi_[c] && skip; ++b)
+            skip = skipAutomata_[static_cast<std::size_t>(b)] != 0;
+        skipPairs_[c] = skip;
+    }
+}
+
 void Simulation::initialise2D() {
     auto& a = automata;
     auto& p = pairs;
     const std::size_t n = a.size();
     buildIncidence();
+    setUpQuietSkip();
     impedance_.resize(materials.size()); // rho0 c_s per material, for the slip dashpot
     for (std::size_t m = 0; m < materials.size(); ++m)
         impedance_[m] = materials[m].density * materials[m].shearSpeed();

@@ -123,6 +123,10 @@ struct SolverDesc {
     ViscosityDesc viscosity;
     int timeStepUpdateInterval = 10; // steps between recomputations of the stable dt
     bool manyBody = true;             // the volumetric (many-body) term of PHYSICS.md 2.3 (2D)
+    // 2D: r0 of each lattice pair from the built positions (Simulation::takeLatticeReference), not
+    // d: the lattice starts exactly unstrained and automata no wave has reached are left out of
+    // the step. Off by default: the shipped results (Table 1) were computed with r0 = d.
+    bool exactReference = false;
     bool plasticity = true;           // radial return of PHYSICS.md 3.1 (2D)
     bool fracture = true;             // linked -> unlinked switching of PHYSICS.md 3.2 (2D)
     double friction = 0.1;            // Coulomb mu between unlinked automata (PHYSICS.md 3.3)

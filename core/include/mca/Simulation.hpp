@@ -114,6 +114,11 @@ public:
         // 2D: search contacts among every automaton, not only those with a free side (surface or
         // broken pair); the same result, for the test that proves the skip changes nothing.
         bool fullContactSearch = false;
+        // 2D: leave blocks of automata that no disturbance has reached out of the step (only
+        // automata exactly in the reference state qualify; docs/performance.md). The same bits as
+        // computing them; false computes them, for the benchmark and the test of that. Read by
+        // initialise().
+        bool skipQuiet = true;
     };
 
     Automata automata;
@@ -158,10 +163,10 @@ public:
     // Takes each lattice pair's reference length from the built positions, r0 = |R_j - R_i| computed
     // exactly as the step computes it, with q0 = r0/2 on each side (periodic centres first put inside
     // the period): the lattice then starts exactly unstrained, not with strains of round-off size
-    // against r0 = d, and an automaton no wave has reached feels exactly zero force. Call
-    // initialise() after it. Not used by the scene builders (it changes the bits of every run, and
-    // Table 1 was computed without it); `mca bench throughput` uses it to measure how much of a run
-    // a bit-identical skip of quiet automata could leave out (docs/performance.md).
+    // against r0 = d, and an automaton no wave has reached feels exactly zero force, so that the
+    // quiet skip (Config::skipQuiet) can leave it out. Call initialise() after it. The builders call
+    // it for solver.exact_reference (off by default: it changes the bits of every run, and Table 1
+    // was computed without it).
     void takeLatticeReference();
 
     // Called once after the state is built: forces at t = 0, first dt, initial energy.
@@ -187,6 +192,10 @@ public:
     // for bit (the determinism check across thread counts and optimisations). -0 counts as +0.
     // The energy bookkeeping sums are not part of it (they never feed back into the motion).
     std::uint64_t stateHash() const;
+
+    // Automata the quiet skip leaves out of the next step (Config::skipQuiet), 0 once every block
+    // has been disturbed.
+    std::size_t automataLeftOut() const;
 
     // Central specific force of pair k (Pa, tension positive) as applied in the last step.
     double pairStress(std::size_t k) const { return pairs.sigma[k]; }
@@ -269,6 +278,23 @@ private:
     };
     std::vector<BlockSums> blocks_;
     std::vector<std::uint8_t> brokeNow_; // lattice pairs that broke in this step's force pass
+    // Quiet automata (Config::skipQuiet). Per block of automata: whether any of its automata has
+    // left the exact reference state (monotone), and whether the block is left out of this step
+    // (no disturbed block within two block hops: a step reads each neighbour's neighbours). A
+    // block of lattice pairs is left out when every automaton block its pairs touch is.
+    std::vector<std::uint8_t> disturbed_, skipAutomata_, skipPairs_;
+    std::vector<std::int32_t> blockNbrStart_, blockNbrList_; // automaton-block adjacency (CSR)
+    std::vector<std::int32_t> pairBlockLo_, pairBlockHi_;    // automaton blocks of a pair block
+    std::vector<std::uint8_t> nearDisturbed_;                // scratch of updateQuietSkip
+    std::size_t undisturbedBlocks_ = 0;
+    bool quietTracking_ = false; // some block may still be undisturbed: check after each step
+    bool quietSkip_ = false;     // some block is left out of this step
+    bool quietFirstStep_ = true; // the first step computes every block, then checks them all
+    void setUpQuietSkip();       // at initialise(): the block graph; the first step computes all
+    bool atReference(std::size_t id) const; // automaton id and its pairs exactly as built
+    void noteDisturbed(bool all); // after the kick: blocks computed this step (all: every block)
+    void disturbBlocksOfContacts(); // after a contact search: both ends of every contact
+    void updateQuietSkip();         // skipAutomata_, skipPairs_ from disturbed_
     template <class F> std::size_t forBlocks(std::size_t n, F&& body);
     double viscousWork_ = 0.0;
     double viscousPower_ = 0.0; // W absorbed by the viscosity in the last step

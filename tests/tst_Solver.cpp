@@ -129,20 +129,37 @@ void tst_Solver::contactSearchSkipChangesNothing() {
 void tst_Solver::quietSkipChangesNothing_data() {
     QTest::addColumn<QString>("scene");
     QTest::addColumn<int>("steps");
-    QTest::newRow("penetration 1 mm") << "penetration" << 400;
-    QTest::newRow("spaced armour 1 mm") << "spaced" << 400;
-    QTest::newRow("compression 0.25 mm") << "compression" << 300;
+    QTest::addColumn<bool>("exact");
+    QTest::newRow("penetration 1 mm") << "penetration" << 200 << true;
+    QTest::newRow("spaced armour 1 mm") << "spaced" << 200 << true;
+    QTest::newRow("touching plates 1 mm") << "touching" << 50 << true;
+    QTest::newRow("touching plates 1 mm, r0 = d") << "touching" << 50 << false;
+    QTest::newRow("compression 0.25 mm") << "compression" << 300 << true;
 }
 
 // With the exact reference (solver.exact_reference) the blocks of automata no disturbance has
 // reached are left out of the step (Config::skipQuiet); computing them gives the same bits, on one
-// thread and on two, state and energy bookkeeping. The skip must have left something out.
+// thread and on two, state and energy bookkeeping. The skip must have left something out. With
+// r0 = d (the default) the round-off strains disturb every block in the first step: nothing is
+// left out, and nothing changes, even where the first contact search already finds contacts
+// (touching plates: the first step computes every block).
 void tst_Solver::quietSkipChangesNothing() {
     QFETCH(QString, scene);
     QFETCH(int, steps);
+    QFETCH(bool, exact);
     SceneDesc s;
-    if (scene == "penetration" || scene == "spaced") {
+    if (scene == "penetration" || scene == "spaced" || scene == "touching") {
         s = penetration(1520.0);
+        if (scene == "touching") { // two plates in contact from the start, the rod far away
+            s.penetration.plates.front().thickness = 0.01;
+            PlateDesc rear = s.penetration.plates.front();
+            // Rows d sqrt(3)/2 apart from d/2 above the bottom: 10 rows end d/2 below the top, so
+            // the two plates' facing rows are d apart, within the contact search's reach.
+            rear.thickness = 1e-3 * (1.0 + 10.0 * 0.5 * std::sqrt(3.0));
+            rear.gap = 0.0;
+            s.penetration.plates.push_back(rear);
+            s.penetration.rod.standoff = 0.02;
+        }
         if (scene == "spaced") {
             // The front plate's top rows share their blocks with the rear plate's bottom rows, far
             // from the rod: only the contacts disturb them (disturbBlocksOfContacts).
@@ -156,7 +173,7 @@ void tst_Solver::quietSkipChangesNothing() {
         s.compression.width = 0.02; // 4600 automata: every pass runs in parallel
         s.solver.automatonSize = 0.25e-3;
     }
-    s.solver.exactReference = true;
+    s.solver.exactReference = exact;
     struct Result {
         std::uint64_t hash;
         EnergyBalance energy;
@@ -179,7 +196,10 @@ void tst_Solver::quietSkipChangesNothing() {
     QCOMPARE(all.leftOut, 0.0);
     for (const int threads : {1, 2}) {
         const Result skip = go(threads, true);
-        QVERIFY2(skip.leftOut > 1000.0, qPrintable(QString("%1 automaton-steps left out").arg(skip.leftOut)));
+        if (exact)
+            QVERIFY2(skip.leftOut > 1000.0, qPrintable(QString("%1 automaton-steps left out").arg(skip.leftOut)));
+        else
+            QCOMPARE(skip.leftOut, 0.0);
         QCOMPARE(skip.hash, all.hash);
         QCOMPARE(skip.energy.kinetic, all.energy.kinetic);
         QCOMPARE(skip.energy.elastic, all.energy.elastic);

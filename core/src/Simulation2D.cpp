@@ -1330,6 +1330,9 @@ bool Simulation::atReference(std::size_t id) const {
           a.theta[id] == 0.0 && a.epsV[id] == 0.0 && a.dEpsV[id] == 0.0 && a.sigmaM[id] == 0.0 &&
           a.epsP[id] == 0.0 && a.volOffset[id] == 0.0 && a.broken[id] == 0))
         return false;
+    // The drift adds its move since the last contact build to the rebuild test: zero only where it
+    // sits where that build saw it (a state reset through the API may leave it elsewhere).
+    if (contactsBuilt_ && !(a.x[id] == xAtBuild_[id] && a.y[id] == yAtBuild_[id])) return false;
     bool rest = true;
     forEachPairOf(id, [&](std::size_t k, bool) {
         rest = rest && k < latticePairs_ && p.state[k] == PairState::Linked && p.r[k] == p.r0[k] &&
@@ -1370,7 +1373,9 @@ void Simulation::disturbBlocksOfContacts() {
             changed = true;
         }
     }
-    if (changed) updateQuietSkip();
+    // In the first step every block is computed (its end checks them all): the skip must not
+    // start in the middle of it, on blocks that have already drifted.
+    if (changed && !quietFirstStep_) updateQuietSkip();
 }
 
 std::size_t Simulation::automataLeftOut() const {

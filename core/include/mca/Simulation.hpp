@@ -117,7 +117,8 @@ public:
         // 2D: leave blocks of automata that no disturbance has reached out of the step (only
         // automata exactly in the reference state qualify; docs/performance.md). The same bits as
         // computing them; false computes them, for the benchmark and the test of that. Read by
-        // initialise().
+        // initialise(). State written through the API between steps must be followed by
+        // initialise(), as always, or a quiet block would not see it.
         bool skipQuiet = true;
     };
 

@@ -52,6 +52,16 @@ Outcome run(const SceneDesc& scene, int threads, int steps, bool fullContactSear
     return {sim->stateHash(), sim->energy(), sim->brokenPairs(), sim->contactPairs()};
 }
 
+// Every term of the energy bookkeeping, bit for bit.
+void compareEnergy(const EnergyBalance& a, const EnergyBalance& b) {
+    QCOMPARE(a.kinetic, b.kinetic);
+    QCOMPARE(a.elastic, b.elastic);
+    QCOMPARE(a.plastic, b.plastic);
+    QCOMPARE(a.fracture, b.fracture);
+    QCOMPARE(a.viscous, b.viscous);
+    QCOMPARE(a.damping, b.damping);
+}
+
 } // namespace
 
 class tst_Solver : public QObject {
@@ -98,12 +108,8 @@ void tst_Solver::sameBitsForAnyThreadCount() {
         const Outcome many = run(s, threads, steps);
         QCOMPARE(many.hash, one.hash);
         QCOMPARE(many.broken, one.broken);
-        QCOMPARE(many.energy.kinetic, one.energy.kinetic);
-        QCOMPARE(many.energy.elastic, one.energy.elastic);
-        QCOMPARE(many.energy.plastic, one.energy.plastic);
-        QCOMPARE(many.energy.fracture, one.energy.fracture);
-        QCOMPARE(many.energy.viscous, one.energy.viscous);
-        QCOMPARE(many.energy.damping, one.energy.damping);
+        compareEnergy(many.energy, one.energy);
+        if (QTest::currentTestFailed()) return;
     }
 }
 
@@ -201,12 +207,8 @@ void tst_Solver::quietSkipChangesNothing() {
         else
             QCOMPARE(skip.leftOut, 0.0);
         QCOMPARE(skip.hash, all.hash);
-        QCOMPARE(skip.energy.kinetic, all.energy.kinetic);
-        QCOMPARE(skip.energy.elastic, all.energy.elastic);
-        QCOMPARE(skip.energy.plastic, all.energy.plastic);
-        QCOMPARE(skip.energy.fracture, all.energy.fracture);
-        QCOMPARE(skip.energy.viscous, all.energy.viscous);
-        QCOMPARE(skip.energy.damping, all.energy.damping);
+        compareEnergy(skip.energy, all.energy);
+        if (QTest::currentTestFailed()) return;
     }
 }
 

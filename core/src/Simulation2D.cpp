@@ -34,6 +34,12 @@ constexpr std::size_t kParallelMin = 4096; // fewer elements: one thread (fork c
 inline double wrap(double dx, double period) {
     return period > 0.0 ? dx - period * std::nearbyint(dx / period) : dx;
 }
+
+// A centre that left [0, period) by less than a period, put back (the drift does it every step).
+inline double intoPeriod(double x, double period) {
+    if (x < 0.0) return x + period;
+    return x >= period ? x - period : x;
+}
 } // namespace
 
 // The incidence lists (CSR, entry 2k + side) as plain pointers, read once per pass: an automaton
@@ -129,10 +135,7 @@ void Simulation::stageHalfKickDrift2D() {
             theta[k] += dtk * omega[k];
             // Keep centres inside the period so that positions stay small; pairs use minimum
             // images.
-            if (wk > 0.0) {
-                if (x[k] < 0.0) x[k] += wk;
-                else if (x[k] >= wk) x[k] -= wk;
-            }
+            if (wk > 0.0) x[k] = intoPeriod(x[k], wk);
             if (trackk) {
                 const double dx = x[k] - xAtBuild[k], dy = y[k] - yAtBuild[k];
                 move2 = std::max(move2, dx * dx + dy * dy);
@@ -1264,11 +1267,7 @@ void Simulation::takeLatticeReference() {
     // Centres inside the period first, as the drift keeps them (a periodic builder may put a centre
     // on x = period, which the first drift moves to 0, changing its pairs' lengths by round-off).
     const double w = config.periodicWidth;
-    for (std::size_t k = 0; k < a.size() && w > 0.0; ++k) {
-        if (a.x[k] < 0.0) a.x[k] += w;
-        else if (a.x[k] >= w) a.x[k] -= w;
-        a.x0[k] = a.x[k];
-    }
+    for (std::size_t k = 0; k < a.size() && w > 0.0; ++k) a.x[k] = a.x0[k] = intoPeriod(a.x[k], w);
     for (std::size_t k = 0; k < latticePairs_; ++k) {
         const double dx = wrap(a.x[p.j[k]] - a.x[p.i[k]], config.periodicWidth);
         const double dy = a.y[p.j[k]] - a.y[p.i[k]];
@@ -1344,6 +1343,13 @@ bool Simulation::atReference(std::size_t id) const {
     return rest;
 }
 
+bool Simulation::disturb(std::size_t block) {
+    if (disturbed_[block]) return false;
+    disturbed_[block] = 1;
+    --undisturbedBlocks_;
+    return true;
+}
+
 void Simulation::noteDisturbed(bool all) {
     const std::size_t n = automata.size();
     bool changed = false;
@@ -1352,9 +1358,7 @@ void Simulation::noteDisturbed(bool all) {
         if (disturbed_[b] || (!all && quietSkip_ && skipAutomata_[b])) continue;
         for (std::size_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
             if (atReference(k)) continue;
-            disturbed_[b] = 1;
-            --undisturbedBlocks_;
-            changed = true;
+            changed |= disturb(b);
             break;
         }
     }
@@ -1365,13 +1369,8 @@ void Simulation::disturbBlocksOfContacts() {
     const auto& p = pairs;
     bool changed = false;
     for (std::size_t k = latticePairs_; k < p.size(); ++k) {
-        for (const std::int32_t id : {p.i[k], p.j[k]}) {
-            std::uint8_t& d = disturbed_[static_cast<std::size_t>(id) / kBlock];
-            if (d) continue;
-            d = 1;
-            --undisturbedBlocks_;
-            changed = true;
-        }
+        for (const std::int32_t id : {p.i[k], p.j[k]})
+            changed |= disturb(static_cast<std::size_t>(id) / kBlock);
     }
     // In the first step every block is computed (its end checks them all): the skip must not
     // start in the middle of it, on blocks that have already drifted.

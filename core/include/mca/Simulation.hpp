@@ -293,6 +293,7 @@ private:
     bool quietFirstStep_ = true; // the first step computes every block, then checks them all
     void setUpQuietSkip();       // at initialise(): the block graph; the first step computes all
     bool atReference(std::size_t id) const; // automaton id and its pairs exactly as built
+    bool disturb(std::size_t block);        // marks it disturbed; false if it already was
     void noteDisturbed(bool all); // after the kick: blocks computed this step (all: every block)
     void disturbBlocksOfContacts(); // after a contact search: both ends of every contact
     void updateQuietSkip();         // skipAutomata_, skipPairs_ from disturbed_

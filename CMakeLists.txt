@@ -37,6 +37,8 @@ add_subdirectory(core)
 if(MCA_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+add_subdirectory(bench)
+add_subdirectory(cli)
 add_subdirectory(app)
 
 if(MCA_BUILD_TESTS)

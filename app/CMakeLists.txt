@@ -1,8 +1,8 @@
-# Executables. `mca` (the command-line solver) links only mca_core: it runs without a display.
-add_executable(mca mca_main.cpp RunImage.cpp Bench.cpp BenchTable1.cpp BenchStability.cpp BenchThroughput.cpp
-  BenchPeer.cpp)
-target_link_libraries(mca PRIVATE mca_core CLI11::CLI11)
-target_compile_definitions(mca PRIVATE MCA_RESOURCE_DIR="${MCA_RESOURCE_DIR}")
+# Executables (only their mains live here). `mca` (the command-line solver) links mca_core, the
+# benchmark suites (mca_bench, bench/) and its helpers (mca_cli, cli/), none of which links a GUI
+# library: it runs without a display.
+add_executable(mca mca_main.cpp)
+target_link_libraries(mca PRIVATE mca_core mca_bench mca_cli CLI11::CLI11)
 mca_set_warnings(mca)
 install(TARGETS mca RUNTIME DESTINATION bin)
 install(DIRECTORY ${MCA_RESOURCE_DIR}/scenes DESTINATION share/mca-studio)

@@ -10,6 +10,7 @@
 #include "Bench.hpp"
 #include "RunImage.hpp"
 
+#include "mca/Measures.hpp"
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
@@ -163,13 +164,12 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
 int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides) {
     const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
     const auto sim = mca::buildSimulation(scene);
-    const double steps = scene.solver.endTime / sim->dt();
+    const double steps = mca::estimatedSteps(scene, *sim);
     std::printf("%s: valid %s scene \"%s\": %zu automata, %zu pairs, dt = %.4g s, about %.3g steps\n",
                 scenePath.c_str(), mca::toString(scene.type), scene.name.c_str(),
                 sim->automata.size(), sim->pairs.size(), sim->dt(), steps);
-    if (steps > scene.solver.maxStepsGuard) {
-        std::fprintf(stderr, "mca: %s: solver.end_time needs about %.3g steps, more than solver.max_steps = %.3g\n",
-                     scenePath.c_str(), steps, scene.solver.maxStepsGuard);
+    if (const auto problem = mca::stepBudgetProblem(scene, *sim)) {
+        std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), problem->c_str());
         return kExitInvalid;
     }
     return kExitOk;

@@ -11,7 +11,6 @@ add_library(mca_core
   src/MaterialLibrary.cpp
   src/Simulation.cpp
   src/Simulation2D.cpp
-  src/SceneBuilder2D.cpp
   src/SceneBuilder.cpp
   src/ChainProbe.cpp
   src/PenetrationProbe.cpp
@@ -29,3 +28,16 @@ mca_set_warnings(mca_core)
 
 # The runner and its snapshots (the GUI issue): kept in their own block, apart from the solver's list.
 target_sources(mca_core PRIVATE src/Snapshot.cpp src/SolverRunner.cpp)
+
+# The scene kinds (one file per scene type, SceneKind.hpp), their schema tables and the measures
+# the run drivers share.
+target_sources(mca_core PRIVATE
+  src/scenes/Schema.cpp
+  src/scenes/Materials.cpp
+  src/scenes/Solver.cpp
+  src/scenes/Lattice2D.cpp
+  src/scenes/Chain.cpp
+  src/scenes/Compression.cpp
+  src/scenes/Penetration.cpp
+  src/scenes/SceneKinds.cpp
+  src/Measures.cpp)

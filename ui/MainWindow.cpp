@@ -35,7 +35,9 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "mca/Measures.hpp"
 #include "mca/SceneBuilder.hpp"
+#include "mca/SceneKind.hpp"
 #include "mca/Simulation.hpp"
 
 #include <algorithm>
@@ -46,23 +48,6 @@ namespace mca::ui {
 namespace {
 constexpr int kMaxRecentFiles = 8;
 const char* const kSceneFilter = "Scene files (*.json);;All files (*)";
-
-// About how many automata the scene builds: a 2D body of area A holds A / (d^2 sqrt(3) / 2) discs
-// of the hexagonal lattice.
-double estimateAutomata(const SceneDesc& s) {
-    const double d = s.solver.automatonSize;
-    const double perArea = 1.0 / (d * d * std::sqrt(3.0) / 2.0);
-    switch (s.type) {
-    case SceneType::Chain: return s.chain.automata;
-    case SceneType::Compression: return s.compression.width * s.compression.height * perArea;
-    case SceneType::Penetration: {
-        double area = s.penetration.rod.width * s.penetration.rod.length;
-        for (const PlateDesc& p : s.penetration.plates) area += p.width * p.thickness;
-        return area * perArea;
-    }
-    }
-    return 0.0;
-}
 
 QString groupedNumber(double v) { return QLocale::c().toString(static_cast<qlonglong>(std::llround(v))).replace(',', ' '); }
 } // namespace
@@ -292,7 +277,7 @@ void MainWindow::updatePreview() {
         view_->setCaption(previewText_);
         return;
     }
-    const double estimate = estimateAutomata(*scene);
+    const double estimate = sceneKind(scene->type).estimate(*scene).automata;
     if (estimate > kMaxPreviewAutomata) {
         previewText_ = tr("Scene preview: about %1 automata, too many to preview")
                            .arg(groupedNumber(estimate));
@@ -302,7 +287,7 @@ void MainWindow::updatePreview() {
             fillSnapshot(*sim, *preview_, FieldMask::all());
             preview_->endTime = scene->solver.endTime;
             preview_->state = RunState::Starting;
-            const double steps = std::ceil(scene->solver.endTime / sim->dt());
+            const double steps = std::ceil(estimatedSteps(*scene, *sim));
             const double work = steps * static_cast<double>(sim->automata.size());
             const double rate = QSettings().value("run/automatonStepsPerSecond", 0.0).toDouble();
             previewText_ = tr("Scene preview: %1 automata, dt = %2, about %3 steps (%4 "

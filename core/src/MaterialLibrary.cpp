@@ -10,7 +10,9 @@
 //
 // The five fields of the pair response are required in a preset; the hardening, fracture and
 // scatter fields are optional, with the MaterialDesc defaults (0 = off, no scatter), as in a scene.
+// The numeric fields are those of the scene's material table (scenes/Materials.cpp).
 #include "mca/SceneIO.hpp"
+#include "scenes/Schema.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -83,19 +85,14 @@ std::map<std::string, MaterialDesc> parsePresets() {
         MaterialDesc m;
         m.name = name;
         m.preset = name;
-        m.density = presetNumber(entry, name, "density");            // kg/m^3
-        m.c0 = presetNumber(entry, name, "c0");                      // m/s
-        m.b = presetNumber(entry, name, "b");                        // dimensionless
-        m.shearModulus = presetNumber(entry, name, "shear_modulus"); // Pa
-        m.yieldStress = presetNumber(entry, name, "yield_stress");   // Pa
-        m.hardeningModulus =
-            optionalNumber(entry, name, "hardening_modulus", m.hardeningModulus); // Pa
-        m.tensileStrength =
-            optionalNumber(entry, name, "tensile_strength", m.tensileStrength); // Pa
-        m.failureStrain =
-            optionalNumber(entry, name, "failure_strain", m.failureStrain); // dimensionless
-        m.compressiveStrength =
-            optionalNumber(entry, name, "compressive_strength", m.compressiveStrength); // Pa
+        // The numeric fields, by the scene's material table: those a scene without a preset
+        // must give are required here, the others keep the MaterialDesc default.
+        for (const auto& f : schema::materialFields()) {
+            const double value = f.presence == schema::Presence::Preset
+                                     ? presetNumber(entry, name, f.key)
+                                     : optionalNumber(entry, name, f.key, f.get(m).get<double>());
+            f.put(m, value);
+        }
         presetScatter(entry, name, m);
         if (const auto d = entry.find("description"); d != entry.end() && d->is_string())
             m.description = d->get<std::string>();

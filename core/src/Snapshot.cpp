@@ -14,8 +14,7 @@
 // solver state plugs in here, in fillField, and nowhere else.
 #include "mca/Snapshot.hpp"
 
-#include "mca/ChainProbe.hpp"
-#include "mca/PenetrationProbe.hpp"
+#include "mca/Measures.hpp"
 #include "mca/SceneDesc.hpp"
 #include "mca/Simulation.hpp"
 
@@ -46,25 +45,11 @@ void copyAsFloat(const std::vector<Src>& src, std::vector<float>& dst) {
                    [](Src v) { return static_cast<float>(v); });
 }
 
-// Pressure from the pairs: p_k = -(1/n_k) sum over the n_k pairs containing k of sigma (Pa,
-// positive in compression). An automaton in no pair has p = 0.
-void pairPressure(const Simulation& sim, std::vector<float>& out) {
-    const std::size_t n = sim.automata.size();
-    // Scratch kept between calls on the solver thread: no allocation once the size is stable.
-    thread_local std::vector<double> sum;
-    thread_local std::vector<std::int32_t> count;
-    sum.assign(n, 0.0);
-    count.assign(n, 0);
-    const Pairs& p = sim.pairs;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        sum[static_cast<std::size_t>(p.i[k])] += p.sigma[k];
-        sum[static_cast<std::size_t>(p.j[k])] += p.sigma[k];
-        ++count[static_cast<std::size_t>(p.i[k])];
-        ++count[static_cast<std::size_t>(p.j[k])];
-    }
-    out.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-        out[k] = count[k] ? static_cast<float>(-sum[k] / count[k]) : 0.0f;
+// The pairs' pressure (Measures.hpp), as floats.
+void pairPressureAsFloat(const Simulation& sim, std::vector<float>& out) {
+    thread_local std::vector<double> p; // no allocation once the size is stable
+    pairPressure(sim, p);
+    copyAsFloat(p, out);
 }
 
 // Fills one field; returns whether the scene really has it (else the values are zeros).
@@ -96,7 +81,7 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
             for (std::size_t k = 0; k < n; ++k) out[k] = static_cast<float>(-a.sigmaM[k]);
             return true;
         }
-        pairPressure(sim, out);
+        pairPressureAsFloat(sim, out);
         return sim.pairs.size() > 0;
     case Field::VonMises:
         // Kept current by the radial return (which homogenises the pair stresses each step).
@@ -112,7 +97,7 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
         if (!twoD) break;
         out.resize(n);
         for (std::size_t k = 0; k < n; ++k)
-            out[k] = a.linked0[k] ? static_cast<float>(a.broken[k]) / a.linked0[k] : 0.0f;
+            out[k] = static_cast<float>(automatonDamage(a, k));
         return true;
     case Field::Count:
         break;
@@ -203,119 +188,20 @@ void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask) {
 
 // ---------------------------------------------------------------------------------------------
 
-// The scene type's own columns, as the batch run's scenarios define them (Run.cpp).
-struct SeriesSampler::Scene {
-    virtual ~Scene() = default;
-    virtual std::vector<std::string> columns() const = 0;
-    virtual void sample(const Simulation& sim, std::vector<double>& v) = 0;
-};
-
-namespace {
-
-class ChainSeries : public SeriesSampler::Scene {
-public:
-    explicit ChainSeries(const SceneDesc& scene)
-        : length0_(static_cast<double>(scene.chain.automata - 1) * scene.solver.automatonSize) {}
-    std::vector<std::string> columns() const override {
-        return {"driven_end_compressive_stress_Pa", "deformation", "chain_length_m"};
-    }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
-        const double length = sim.automata.x.back() - sim.automata.x.front();
-        v.push_back(ChainProbe::drivenEndStress(sim));
-        v.push_back((length0_ - length) / length0_);
-        v.push_back(length);
-    }
-
-private:
-    double length0_;
-};
-
-// The driven layer's stress (force per unit width; positive in compression, or the shear stress)
-// and the deformation (its displacement over the specimen's height).
-class CompressionSeries : public SeriesSampler::Scene {
-public:
-    CompressionSeries(const SceneDesc& scene, const Simulation& sim)
-        : shear_(scene.compression.loading == CompressionDesc::Loading::Shear) {
-        const Automata& a = sim.automata;
-        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-        for (std::size_t k = 0; k < a.size(); ++k) {
-            xmin = std::min(xmin, a.x[k]);
-            xmax = std::max(xmax, a.x[k]);
-            ymin = std::min(ymin, a.y[k]);
-            ymax = std::max(ymax, a.y[k]);
-            if (a.boundary[k] == Boundary::Driven) driven_.push_back(k);
-        }
-        width_ = sim.config.periodicWidth > 0 ? sim.config.periodicWidth
-                                              : xmax - xmin + scene.solver.automatonSize;
-        height_ = ymax - ymin;
-        if (!driven_.empty()) {
-            x0_ = a.x[driven_.front()];
-            y0_ = a.y[driven_.front()];
-        }
-    }
-    std::vector<std::string> columns() const override {
-        return {shear_ ? "driven_end_shear_stress_Pa" : "driven_end_compressive_stress_Pa",
-                "deformation"};
-    }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
-        double f = 0.0;
-        for (std::size_t k : driven_) f += shear_ ? -sim.automata.fx[k] : sim.automata.fy[k];
-        v.push_back(f / width_);
-        const std::size_t k = driven_.empty() ? 0 : driven_.front();
-        const double disp = shear_ ? sim.automata.x[k] - x0_ : y0_ - sim.automata.y[k];
-        v.push_back(disp / height_);
-    }
-
-private:
-    bool shear_;
-    std::vector<std::size_t> driven_;
-    double width_ = 1.0, height_ = 1.0, x0_ = 0.0, y0_ = 0.0;
-};
-
-class PenetrationSeries : public SeriesSampler::Scene {
-public:
-    PenetrationSeries(const SceneDesc& scene, const Simulation& sim) : probe_(scene, sim) {}
-    std::vector<std::string> columns() const override {
-        return {"rod_velocity_m_s",     "rod_length_m",           "penetration_depth_m",
-                "rod_lateral_deflection_m", "broken_pairs",       "contact_pairs",
-                "rod_kinetic_energy_J", "rod_elastic_energy_J",   "plate_kinetic_energy_J",
-                "plate_elastic_energy_J"};
-    }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
-        const RodState r = probe_.rodState(sim);
-        probe_.record(sim);
-        sim.energyByBody(ke_, el_);
-        double plateKe = 0.0, plateEl = 0.0;
-        for (std::size_t b = 0; b < probe_.rodBody(); ++b) {
-            plateKe += ke_[b];
-            plateEl += el_[b];
-        }
-        v.insert(v.end(), {r.velocity, r.length, r.depth, r.deflection,
-                           static_cast<double>(sim.brokenPairs()),
-                           static_cast<double>(sim.contactPairs()), ke_[probe_.rodBody()],
-                           el_[probe_.rodBody()], plateKe, plateEl});
-    }
-
-private:
-    PenetrationProbe probe_;
-    std::vector<double> ke_, el_;
-};
-
-} // namespace
-
-SeriesSampler::SeriesSampler(const SceneDesc& scene, const Simulation& sim) {
-    switch (scene.type) {
-    case SceneType::Chain: scene_ = std::make_unique<ChainSeries>(scene); break;
-    case SceneType::Compression: scene_ = std::make_unique<CompressionSeries>(scene, sim); break;
-    case SceneType::Penetration: scene_ = std::make_unique<PenetrationSeries>(scene, sim); break;
-    }
-    columns_ = {"time_s", "step", "dt_s"};
-    if (scene_) {
-        const auto own = scene_->columns();
-        columns_.insert(columns_.end(), own.begin(), own.end());
-    }
-    columns_.insert(columns_.end(), {"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
-                                     "boundary_work_J", "energy_balance_error", "capped_automata"});
+SeriesSampler::SeriesSampler(const SceneDesc& scene, const Simulation& sim,
+                             std::int64_t expectedSteps)
+    : recorder_(sceneKind(scene.type).makeRecorder(scene, sim, expectedSteps)) {
+    using F = SeriesColumn::Format;
+    specs_ = {{"time_s"}, {"step", F::Count}, {"dt_s"}};
+    const auto own = recorder_->columns();
+    specs_.insert(specs_.end(), own.begin(), own.end());
+    specs_.insert(specs_.end(), {{"kinetic_energy_J"},
+                                 {"elastic_energy_J"},
+                                 {"dissipated_energy_J"},
+                                 {"boundary_work_J"},
+                                 {"energy_balance_error", F::Ratio},
+                                 {"capped_automata", F::Count}});
+    for (const SeriesColumn& c : specs_) columns_.emplace_back(c.name);
 }
 
 SeriesSampler::~SeriesSampler() = default;
@@ -324,10 +210,29 @@ void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) {
     values.push_back(sim.time());
     values.push_back(static_cast<double>(sim.steps()));
     values.push_back(sim.dt());
-    if (scene_) scene_->sample(sim, values);
+    recorder_->sample(sim, values);
     const EnergyBalance e = sim.energy();
     values.insert(values.end(), {e.kinetic, e.elastic, e.dissipated(), e.boundaryWork,
                                  e.relativeError(), static_cast<double>(sim.cappedAutomata())});
+}
+
+std::string SeriesSampler::header() const {
+    std::string s;
+    for (const std::string& c : columns_) s += (s.empty() ? "" : ",") + c;
+    return s;
+}
+
+void SeriesSampler::writeRow(std::FILE* f, const double* row) const {
+    for (std::size_t k = 0; k < specs_.size(); ++k) {
+        if (k > 0) std::fputc(',', f);
+        switch (specs_[k].format) {
+        case SeriesColumn::Format::Real: std::fprintf(f, "%.9g", row[k]); break;
+        case SeriesColumn::Format::Ratio: std::fprintf(f, "%.6g", row[k]); break;
+        case SeriesColumn::Format::Count:
+            std::fprintf(f, "%lld", static_cast<long long>(row[k]));
+            break;
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

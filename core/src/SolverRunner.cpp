@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include "mca/Measures.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/Simulation.hpp"
 
@@ -193,14 +194,8 @@ void SolverRunner::threadMain(std::stop_token stop) {
     }
     // The same guard as the batch run (Run.cpp): refuse a scene that would take too many steps.
     const double endTime = scene_.solver.endTime;
-    const double estimatedSteps = endTime / sim->dt();
-    if (!(estimatedSteps <= scene_.solver.maxStepsGuard)) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "solver.end_time = %g s needs about %.3g steps at dt = %.3g s, more than "
-                      "solver.max_steps = %.3g",
-                      endTime, estimatedSteps, sim->dt(), scene_.solver.maxStepsGuard);
-        finish(RunState::Failed, buf);
+    if (auto problem = stepBudgetProblem(scene_, *sim)) {
+        finish(RunState::Failed, std::move(*problem));
         return;
     }
 
@@ -251,8 +246,8 @@ void SolverRunner::threadMain(std::stop_token stop) {
                 options_.pauseAtTime = std::numeric_limits<double>::infinity();
                 setState(RunState::Paused);
             }
-            // The batch run's end criterion (Run.cpp): the last step lands within dt/2 of it.
-            if (sim->time() + 0.5 * sim->dt() >= endTime) {
+            // The batch run's end criterion (Run.cpp).
+            if (reachedEndTime(*sim, endTime)) {
                 sampleSeries(*sim);
                 finish(RunState::Finished, std::nullopt);
                 break;

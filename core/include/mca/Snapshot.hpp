@@ -17,8 +17,11 @@
 // the repeats by row number. Appending every snapshot taken therefore gives each row exactly once.
 #pragma once
 
+#include "mca/SceneKind.hpp"
+
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -152,15 +155,16 @@ struct Snapshot {
 void fillSnapshot(const Simulation& sim, Snapshot& out, FieldMask mask);
 
 // The time series of a run: which columns a scene has, and one row of them from the state now.
-// The columns are those of the batch run's history.csv (Run.cpp) for every scene type (tst_
-// SolverRunner compares the two headers), so an exported series and a batch history read the same:
-// time_s, step, dt_s; then the scene's own (the chain's and the specimen's driven-end stress and
-// deformation; the rod's velocity, length, penetration depth and deflection from PenetrationProbe,
-// broken and contact pairs, the rod's and the plates' energies); then the energy balance and the
+// The batch run's history.csv (Run.cpp) is written from the same sampler, so an exported series
+// and a batch history read the same: time_s, step, dt_s; then the scene's own, from its kind's
+// recorder (SceneKind.hpp: the chain's and the specimen's driven-end stress and deformation; the
+// rod's velocity, length, penetration depth and deflection from PenetrationProbe, broken and
+// contact pairs, the rod's and the plates' energies); then the energy balance and the
 // capped-branch count.
 class SeriesSampler {
 public:
-    SeriesSampler(const SceneDesc& scene, const Simulation& sim);
+    // `expectedSteps` sizes the scene's per-step records (the batch run; 0 when not known).
+    SeriesSampler(const SceneDesc& scene, const Simulation& sim, std::int64_t expectedSteps = 0);
     ~SeriesSampler();
     SeriesSampler(const SeriesSampler&) = delete;
     SeriesSampler& operator=(const SeriesSampler&) = delete;
@@ -169,11 +173,16 @@ public:
     // Appends one row (columns().size() values) to `values`. Not const: the rod's measures keep a
     // running maximum and scratch space.
     void sample(const Simulation& sim, std::vector<double>& values);
-
-    struct Scene; // the scene type's own columns (defined in Snapshot.cpp)
+    // history.csv's header line and one row of it (`row`: columns().size() values), each value
+    // in its column's format, without the newline.
+    std::string header() const;
+    void writeRow(std::FILE* f, const double* row) const;
+    // The scene's recorder: what the batch run also watches every step and summarises.
+    SceneRecorder& recorder() { return *recorder_; }
 
 private:
-    std::unique_ptr<Scene> scene_;
+    std::unique_ptr<SceneRecorder> recorder_;
+    std::vector<SeriesColumn> specs_;
     std::vector<std::string> columns_;
 };
 

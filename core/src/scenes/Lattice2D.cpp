@@ -1,10 +1,13 @@
-// SceneBuilder2D: the 2D scenes on the hexagonal lattice (PHYSICS.md 1.1, 4.2-4.3): the uniaxial
-// strain specimen and the plates + rod of the penetration scene.
+// Lattice2D: what the 2D scenes build on the hexagonal lattice (PHYSICS.md 1.1, 4.2-4.3): bodies
+// filled with discs, their linked pairs, materials, strength scatter and the 2D stage list. The
+// scenes themselves are Compression.cpp and Penetration.cpp.
 //
 // Geometry (PHYSICS.md 1.1): discs of diameter d, unit thickness b = 1 m, Omega0 = (sqrt3/2) d^2,
 // m = rho0 Omega0, J = m d^2/8, linked pairs between lattice neighbours with r0 = d,
 // S = d/sqrt3 and q0 = d/2 on both sides. No pairs cross between bodies.
-#include "SceneBuilder2D.hpp"
+#include "Lattice2D.hpp"
+
+#include "mca/SceneBuilder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,16 +15,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-namespace mca::detail {
-
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-const double kSqrt3 = std::sqrt(3.0);
-
-struct Point {
-    double x, y;
-};
+namespace mca::lattice {
 
 // Disc centres of a hexagonal lattice of spacing d rotated by `degrees`, inside the rectangle
 // [x0, x0 + w] x [y0, y0 + h] with every disc wholly inside (centres at least d/2 from the sides).
@@ -71,11 +65,6 @@ double fillPeriodic(std::vector<Point>& pts, double w, double h, double d, doubl
     });
     return nc * dxCol;
 }
-
-// Appends a body's automata and its linked lattice pairs (neighbours at distance d).
-struct BodyRange {
-    std::size_t first, count;
-};
 
 BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t material,
                   std::uint16_t body, double d, double period) {
@@ -161,6 +150,17 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     return {first, pts.size()};
 }
 
+Bounds bounds(const Automata& a) {
+    Bounds b;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        b.xmin = std::min(b.xmin, a.x[k]);
+        b.xmax = std::max(b.xmax, a.x[k]);
+        b.ymin = std::min(b.ymin, a.y[k]);
+        b.ymax = std::max(b.ymax, a.y[k]);
+    }
+    return b;
+}
+
 // Sizes every per-pair array to the number of pairs and sets the lattice geometry.
 void finishPairs(Simulation& sim, double d, bool exactReference) {
     Pairs& p = sim.pairs;
@@ -184,6 +184,16 @@ std::uint16_t materialIndex(const SceneDesc& scene, Simulation& sim, const std::
     sim.materials.back().name = key;
     return static_cast<std::uint16_t>(sim.materials.size() - 1);
 }
+
+void setConfig(const SceneDesc& scene, Simulation& sim) {
+    sim.config.oneDimensional = false;
+    sim.config.manyBody = scene.solver.manyBody;
+    sim.config.friction = scene.solver.friction;
+    sim.config.contactSkin = scene.solver.contactSkin;
+    sim.config.hourglass = scene.solver.hourglass;
+}
+
+namespace {
 
 // PHYSICS.md 4.3: one multiplier per automaton of a scattered material, drawn in automaton order
 // from one seeded generator (the same seed gives the same multipliers).
@@ -216,14 +226,6 @@ void drawScatter(const SceneDesc& scene, Simulation& sim) {
     }
 }
 
-void setConfig(const SceneDesc& scene, Simulation& sim) {
-    sim.config.oneDimensional = false;
-    sim.config.manyBody = scene.solver.manyBody;
-    sim.config.friction = scene.solver.friction;
-    sim.config.contactSkin = scene.solver.contactSkin;
-    sim.config.hourglass = scene.solver.hourglass;
-}
-
 bool anyFracture(const Simulation& sim) {
     for (const auto& m : sim.materials)
         if (m.tensileStrength > 0 || m.failureStrain > 0 || m.compressiveStrength > 0) return true;
@@ -249,125 +251,9 @@ void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fractur
 
 } // namespace
 
-void buildCompression(const SceneDesc& scene, Simulation& sim) {
-    const CompressionDesc& c = scene.compression;
-    const double d = scene.solver.automatonSize;
-    setConfig(scene, sim);
-    sim.materials.clear();
-    const std::uint16_t mat = materialIndex(scene, sim, c.material);
-    std::vector<Point> pts;
-    double period = 0.0;
-    if (c.sides == CompressionDesc::Sides::Periodic) {
-        period = fillPeriodic(pts, c.width, c.height, d, c.orientation);
-        sim.config.periodicWidth = period;
-    } else {
-        pts = fillRectangle(0.0, 0.0, c.width, c.height, d, c.orientation);
-    }
-    if (pts.size() < 4)
-        throw std::invalid_argument(
-            "compression.width x compression.height = " + std::to_string(c.width) + " x " +
-            std::to_string(c.height) + " m holds " + std::to_string(pts.size()) +
-            " automata of solver.automaton_size = " + std::to_string(d) +
-            " m; allowed: at least 4 (2 rows of 2)");
-    addBody(sim, pts, mat, 0, d, period);
-    finishPairs(sim, d, scene.solver.exactReference);
-    sim.bodyNames = {"specimen"};
-
-    Automata& a = sim.automata;
-    double ymin = 1e300, ymax = -1e300, xmin = 1e300, xmax = -1e300;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        ymin = std::min(ymin, a.y[k]);
-        ymax = std::max(ymax, a.y[k]);
-        xmin = std::min(xmin, a.x[k]);
-        xmax = std::max(xmax, a.x[k]);
-    }
-    const double layer = 0.55 * d; // one row at 0 degrees, the zigzag row at 30
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        if (a.y[k] < ymin + layer) {
-            a.boundary[k] = Boundary::Fixed;
-        } else if (a.y[k] > ymax - layer) {
-            a.boundary[k] = Boundary::Driven;
-            if (c.loading == CompressionDesc::Loading::Normal) a.vy[k] = -c.velocity;
-            else a.vx[k] = c.velocity;
-        }
-        if (a.boundary[k] != Boundary::Free) {
-            a.invMassX[k] = a.invMassY[k] = a.invInertia[k] = 0.0;
-        } else if (period == 0.0 && (a.x[k] < xmin + layer || a.x[k] > xmax - layer)) {
-            a.invMassX[k] = 0.0; // constrained side: V_x = 0
-        }
-    }
+void finishBuild(const SceneDesc& scene, Simulation& sim, bool contacts) {
     drawScatter(scene, sim);
-    const bool plastic = scene.solver.plasticity;
-    composeStages(sim, false, plastic, scene.solver.fracture && anyFracture(sim));
+    composeStages(sim, contacts, scene.solver.plasticity, scene.solver.fracture && anyFracture(sim));
 }
 
-void buildPenetration(const SceneDesc& scene, Simulation& sim) {
-    const PenetrationDesc& pen = scene.penetration;
-    const double d = scene.solver.automatonSize;
-    setConfig(scene, sim);
-    sim.materials.clear();
-    sim.bodyNames.clear();
-    sim.config.edgeDamping = pen.edges.coefficient;
-
-    double top = 0.0;
-    std::uint16_t body = 0;
-    for (std::size_t p = 0; p < pen.plates.size(); ++p) {
-        const PlateDesc& plate = pen.plates[p];
-        if (p > 0) top -= plate.gap;
-        const std::uint16_t mat = materialIndex(scene, sim, plate.material);
-        const auto pts = fillRectangle(-0.5 * plate.width, top - plate.thickness, plate.width,
-                                       plate.thickness, d, plate.orientation);
-        if (pts.empty())
-            throw std::invalid_argument("penetration.plates." + std::to_string(p) +
-                                        ": holds no automata of solver.automaton_size = " +
-                                        std::to_string(d) + " m; allowed: at least 1 per side");
-        const BodyRange range = addBody(sim, pts, mat, body++, d, 0.0);
-        sim.bodyNames.push_back("plate " + std::to_string(p + 1));
-        // Lateral edges: the outermost `layers` columns on both sides.
-        if (pen.edges.kind != EdgeDesc::Kind::Free) {
-            Automata& a = sim.automata;
-            double xmin = 1e300, xmax = -1e300;
-            for (std::size_t k = range.first; k < range.first + range.count; ++k) {
-                xmin = std::min(xmin, a.x[k]);
-                xmax = std::max(xmax, a.x[k]);
-            }
-            // A Lysmer edge is one layer (more would add impedance and reflect); the damped edge
-            // covers `layers` columns.
-            const int layers = pen.edges.kind == EdgeDesc::Kind::Absorbing ? 1 : pen.edges.layers;
-            const double band = (layers - 0.5) * d + 1e-9 * d;
-            const std::uint8_t flag =
-                pen.edges.kind == EdgeDesc::Kind::Damped ? kEdgeDamped : kEdgeAbsorbing;
-            for (std::size_t k = range.first; k < range.first + range.count; ++k)
-                if (a.x[k] <= xmin + band || a.x[k] >= xmax - band) a.edge[k] |= flag;
-        }
-        top -= plate.thickness;
-    }
-
-    // The rod in its own frame (lateral u, axial v from the nose), rotated by the obliquity and
-    // placed with its lowest disc at least max(standoff, 0.1 d) above the first plate.
-    const RodDesc& rod = pen.rod;
-    auto pts = fillRectangle(-0.5 * rod.width, 0.0, rod.width, rod.length, d, rod.orientation);
-    const double alpha = rod.obliquity * kPi / 180.0;
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
-    double lowest = 1e300;
-    for (Point& q : pts) {
-        const Point r{q.x * ca - q.y * sa, q.x * sa + q.y * ca};
-        q = r;
-        lowest = std::min(lowest, q.y);
-    }
-    const double lift = std::max(rod.standoff, 0.1 * d) - (lowest - 0.5 * d);
-    for (Point& q : pts) q.y += lift;
-    const std::uint16_t rodMat = materialIndex(scene, sim, rod.material);
-    const BodyRange range = addBody(sim, pts, rodMat, body, d, 0.0);
-    sim.bodyNames.push_back("rod");
-    Automata& a = sim.automata;
-    for (std::size_t k = range.first; k < range.first + range.count; ++k) {
-        a.vx[k] = rod.velocity * sa;
-        a.vy[k] = -rod.velocity * ca;
-    }
-    finishPairs(sim, d, scene.solver.exactReference);
-    drawScatter(scene, sim);
-    composeStages(sim, true, scene.solver.plasticity, scene.solver.fracture && anyFracture(sim));
-}
-
-} // namespace mca::detail
+} // namespace mca::lattice

@@ -10,7 +10,6 @@ add_library(mca_core
   src/SceneIO.cpp
   src/MaterialLibrary.cpp
   src/Simulation.cpp
-  src/Simulation2D.cpp
   src/SceneBuilder.cpp
   src/ChainProbe.cpp
   src/PenetrationProbe.cpp
@@ -41,3 +40,21 @@ target_sources(mca_core PRIVATE
   src/scenes/Penetration.cpp
   src/scenes/SceneKinds.cpp
   src/Measures.cpp)
+
+# The stages of the step, one file per stage (core/src/step/); the laws they call are headers in
+# include/mca/laws/.
+target_sources(mca_core PRIVATE
+  src/step/Chain1D.cpp
+  src/step/HalfKickDrift2D.cpp
+  src/step/ContactSearch.cpp
+  src/step/PairKinematics2D.cpp
+  src/step/AutomatonVolume.cpp
+  src/step/PairTrialStress.cpp
+  src/step/AutomatonStress.cpp
+  src/step/PairForces2D.cpp
+  src/step/HalfKickBoundaries2D.cpp
+  src/step/Incidence.cpp
+  src/step/Initialise2D.cpp
+  src/step/QuietSkip.cpp
+  src/step/TimeStep.cpp
+  src/step/Energy.cpp)

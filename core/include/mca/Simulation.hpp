@@ -14,10 +14,12 @@
 
 #include "mca/SceneDesc.hpp"
 #include "mca/State.hpp"
-#include "mca/VolumeResponse.hpp"
+#include "mca/laws/Contact.hpp"
+#include "mca/laws/VolumeResponse.hpp"
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,12 +42,8 @@ struct MaterialModel {
     // stress in uniaxial strain, f(eps) + 4G eps/3, compression only (PHYSICS.md 3.3 [CHOICE],
     // docs/physics-notes.md); and its energy density W(eps) + 2G eps^2/3 (J/m^3), whose
     // derivative it is.
-    double contactStress(double eps) const {
-        return eps < 0.0 ? response.stress(eps) + 4.0 * shearModulus * eps / 3.0 : 0.0;
-    }
-    double contactEnergy(double eps) const {
-        return eps < 0.0 ? response.energy(eps) + 2.0 * shearModulus * eps * eps / 3.0 : 0.0;
-    }
+    double contactStress(double eps) const { return laws::uniaxialContactStress(response, shearModulus, eps); }
+    double contactEnergy(double eps) const { return laws::uniaxialContactEnergy(response, shearModulus, eps); }
 };
 
 struct Instability {
@@ -122,6 +120,11 @@ public:
         bool skipQuiet = true;
     };
 
+    Simulation();
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
     Automata automata;
     Pairs pairs;
     std::vector<MaterialModel> materials;
@@ -135,9 +138,9 @@ public:
     void stagePairResponse1D();
     void stagePairForces1D();
     void stageHalfKickBoundaries();
-    // 2D stages (PHYSICS.md 5, in order). Each is one pass over the pairs or over the automata
-    // (Simulation2D.cpp): a pair pass writes only its pair's data, an automaton pass gathers its
-    // pairs' results in pair order, so that any number of threads gives the same bits.
+    // 2D stages (PHYSICS.md 5, in order), one file each in core/src/step/. Each is one pass over
+    // the pairs or over the automata: a pair pass writes only its pair's data, an automaton pass
+    // gathers its pairs' results in pair order, so that any number of threads gives the same bits.
     void stageHalfKickDrift2D();
     void stageContactSearch();
     void stagePairKinematics2D();
@@ -177,7 +180,6 @@ public:
     double time() const { return time_; }
     std::int64_t steps() const { return steps_; }
     double dt() const { return dt_; }
-    double stableDt() const { return dtStable_; }
     bool stopped() const { return instability_.has_value(); }
     const std::optional<Instability>& instability() const { return instability_; }
 
@@ -198,115 +200,73 @@ public:
     // has been disturbed.
     std::size_t automataLeftOut() const;
 
-    // Central specific force of pair k (Pa, tension positive) as applied in the last step.
-    double pairStress(std::size_t k) const { return pairs.sigma[k]; }
-
 private:
+    struct Work; // the step's own state: contact search, quiet skip, incidence lists, block sums
+                 // (core/src/step/Work.hpp)
+
+    // Time stepping (step/TimeStep.cpp).
     void updateTimeStep();
+    void updateTimeStep2D();
     void checkEnergy();
+    void endStep(bool finite); // the bookkeeping every step ends with, and the runaway check
     void stop(Instability::Kind kind, std::int64_t automaton, std::string quantity, double value,
               double at);
-    double drivenPower() const; // power done on the system by the driven automata, W
+    // Marks automaton id as having entered the capped branch; the first one makes the warning.
+    void noteCapped(std::size_t id, double eps, double kMax);
+
+    // Energy bookkeeping (step/Energy.cpp).
+    double drivenPower() const;       // power done on the system by the driven automata, W
     double verletKineticTerm() const; // dt^2/8 sum F^2/m (+ torques), J: see energy()
     // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
     double hourglassSideEnergy(std::size_t k) const;
-    double returnDissipation(std::size_t k, double M) const; // J, see the .cpp
     double hourglassEnergy() const; // over the linked pairs, J
     double contactEnergy() const;   // over the contacts, J
     double contactHalfEnergy(std::size_t k, std::int32_t id) const; // side id's half of contact k, J
+
+    // 2D set-up (step/Initialise2D.cpp, step/Incidence.cpp).
+    void initialise2D();
+    void sumPairVolumes();
+    void reserveScratch();        // the step's scratch, sized once
+    void buildIncidence();        // the lattice lists and the contact lists
+    void buildContactIncidence(); // the contact lists alone, after a contact search
+
+    // Parts of the 2D stages (their files in step/).
+    void rebuildContacts();                   // ContactSearch.cpp: the list from the found contacts
+    bool contactGridTooLarge(double spanCells); // ContactSearch.cpp: stops a runaway
+    double returnDissipation(std::size_t k, double M) const; // AutomatonStress.cpp
+    void noteBrokenPairs(std::size_t block); // PairForces2D.cpp: the automaton side of broken pairs
+
+    // Quiet automata (Config::skipQuiet; step/QuietSkip.cpp).
+    bool atReference(std::size_t id) const; // automaton id and its pairs exactly as built
+    void noteDisturbed(bool all); // after the kick: blocks computed this step (all: every block)
+    void disturbBlocksOfContacts(); // after a contact search: both ends of every contact
 
     double time_ = 0.0;
     double dt_ = 0.0;
     double dtStable_ = 0.0;
     std::int64_t steps_ = 0;
     double maxCompressionRate_ = 0.0; // max |eps_rate| over compressing cells in the last step
-    void updateTimeStep2D();
-    void initialise2D();
-    void sumPairVolumes();
-    // Marks automaton id as having entered the capped branch; the first one makes the warning.
-    void noteCapped(std::size_t id, double eps, double kMax);
-    double sideStress(std::size_t k, bool sideJ) const; // sigma_i(j) or sigma_j(i), Pa
-
-    double stiffestAtUpdate_ = 0.0; // max K'/rho over compressed automata at the last dt update
-    double stiffest1D_ = 0.0;       // the chain's max K'/rho over its cells at the last dt update
+    double stiffestAtUpdate_ = 0.0;   // max K'/rho over compressed automata at the last dt update
+    double stiffest1D_ = 0.0;         // the chain's max K'/rho over its cells at the last dt update
     std::int64_t brokenPairs_ = 0;
     std::size_t latticePairs_ = 0;
-    double plasticWork_ = 0.0;     // J dissipated by the radial return
-    double fractureWork_ = 0.0;    // J released when pairs unlinked
-    double frictionWork_ = 0.0;    // J done by the tangential force of contacts
-    double dampingWork_ = 0.0;     // J removed by damped and absorbing edges
-    // Cell list of the contact search (cellHead_ is all -1 between searches).
-    std::vector<std::int32_t> cellHead_, cellNext_, candidates_;
-    std::vector<std::uint8_t> contactCandidate_; // free side, or a neighbour with one
-    std::vector<std::size_t> cellOfAutomaton_;   // scratch of a search: each automaton's cell
-    std::vector<std::uint8_t> candidateNow_;     // scratch of a search: isCandidate per automaton
-    struct FoundContact {
-        std::int32_t i, j;
-        std::uint32_t offset; // neighbour cell of j seen from i, 0..8
-    };
-    std::vector<FoundContact> found_;
-    std::vector<std::vector<FoundContact>> foundPart_; // per part of a parallel search
-    std::vector<double> xAtBuild_, yAtBuild_;
-    double maxMove2_ = 0.0; // largest squared displacement since the last build
-    bool contactsBuilt_ = false;
-    // Scratch of a contact rebuild, sized once: the new contacts and the old contact block.
-    std::vector<std::int32_t> freshI_, freshJ_;
-    std::vector<std::int64_t> carried_;
-    std::vector<double> oldContact_[9];
-    std::vector<std::uint8_t> oldActive_;
-    // Lattice neighbours of each automaton (CSR), to tell a contact from a lattice pair.
-    std::vector<std::int32_t> nbrStart_, nbrList_;
-    // The pairs of each automaton in pair order (CSR; entry 2k + side, side 1 where it is j):
-    // lattice pairs (fixed) and contacts (rebuilt with the contact list).
-    std::vector<std::int32_t> latStart_, latList_, conStart_, conList_;
-    // Per entry: S q0 / Omega0 of that side, the homogenisation's weight (constant for the lattice).
-    std::vector<double> latWeight_, conWeight_;
-    void buildIncidence();        // the lattice lists and the contact lists
-    void buildContactIncidence(); // the contact lists alone, after a contact search
-    template <class F> void forEachPairOf(std::size_t id, F&& f) const;
-    struct Incidence;               // the lists above as plain pointers (Simulation2D.cpp)
-    Incidence incidence() const;
-    std::vector<double> impedance_; // per material: rho0 c_s, Pa s/m
-    std::vector<double> shear_;     // per automaton: its material's G, Pa (for the pair passes)
-    // Per-block partial results of the passes: blocks of fixed size, so that sums are added in
-    // the same order for any number of threads.
-    struct alignas(64) BlockSums {
-        double sum[3];
-        double max[2];
-        std::int64_t first; // smallest index with an event, -1 if none
-        std::int64_t count;
-        std::int64_t other; // smallest index with a second kind of event, -1 if none
-    };
-    std::vector<BlockSums> blocks_;
-    std::vector<std::uint8_t> brokeNow_; // lattice pairs that broke in this step's force pass
-    // Quiet automata (Config::skipQuiet). Per block of automata: whether any of its automata has
-    // left the exact reference state (monotone), and whether the block is left out of this step
-    // (no disturbed block within two block hops: a step reads each neighbour's neighbours). A
-    // block of lattice pairs is left out when every automaton block its pairs touch is.
-    std::vector<std::uint8_t> disturbed_, skipAutomata_, skipPairs_;
-    std::vector<std::int32_t> blockNbrStart_, blockNbrList_; // automaton-block adjacency (CSR)
-    std::vector<std::int32_t> pairBlockLo_, pairBlockHi_;    // automaton blocks of a pair block
-    std::vector<std::uint8_t> nearDisturbed_;                // scratch of updateQuietSkip
-    std::size_t undisturbedBlocks_ = 0;
-    bool quietTracking_ = false; // some block may still be undisturbed: check after each step
-    bool quietSkip_ = false;     // some block is left out of this step
-    bool quietFirstStep_ = true; // the first step computes every block, then checks them all
-    void setUpQuietSkip();       // at initialise(): the block graph; the first step computes all
-    bool atReference(std::size_t id) const; // automaton id and its pairs exactly as built
-    bool disturb(std::size_t block);        // marks it disturbed; false if it already was
-    void noteDisturbed(bool all); // after the kick: blocks computed this step (all: every block)
-    void disturbBlocksOfContacts(); // after a contact search: both ends of every contact
-    void updateQuietSkip();         // skipAutomata_, skipPairs_ from disturbed_
-    template <class F> std::size_t forBlocks(std::size_t n, F&& body);
-    double viscousWork_ = 0.0;
-    double viscousPower_ = 0.0; // W absorbed by the viscosity in the last step
-    double boundaryWork_ = 0.0;
-    double lastDrivenPower_ = 0.0;
-    double initialEnergy_ = 0.0;
+    // The running sums of the energy balance (energy()), J, and the powers of the last step, W.
+    struct Ledger {
+        double plastic = 0.0;   // dissipated by the radial return
+        double fracture = 0.0;  // released when pairs unlinked
+        double friction = 0.0;  // done by the tangential force of contacts
+        double damping = 0.0;   // removed by damped and absorbing edges
+        double viscous = 0.0;   // dissipated by the artificial viscosity and the slip dashpot
+        double viscousPower = 0.0; // W absorbed by them in the last step
+        double boundary = 0.0;  // done by the prescribed-velocity automata
+        double lastDrivenPower = 0.0;
+        double initial = 0.0;   // E_mech at t = 0
+    } ledger_;
     std::int64_t cappedCount_ = 0;
     std::string cappedWarning_;
     std::optional<Instability> instability_;
     std::vector<std::int32_t> driven_; // prescribed-velocity automata, built in initialise()
+    std::unique_ptr<Work> work_;
 };
 
 } // namespace mca

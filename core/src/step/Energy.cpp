@@ -1,0 +1,181 @@
+// The energy balance (formulation.md 5, docs/physics-notes.md "Energy bookkeeping"): the kinetic
+// and stored energy of the state, the running dissipation of every category, the blow-up check.
+#include "step/Work.hpp"
+
+#include "mca/laws/StrainFit.hpp"
+
+namespace mca {
+
+double EnergyBalance::relativeError() const {
+    const double scale = std::max({std::abs(initial), std::abs(boundaryWork), 1e-300});
+    return (mechanical() + dissipated() - initial - boundaryWork) / scale;
+}
+
+double Simulation::drivenPower() const {
+    double power = 0.0;
+    for (const std::int32_t k : driven_)
+        power -= automata.fx[k] * automata.vx[k] + automata.fy[k] * automata.vy[k];
+    return power;
+}
+
+EnergyBalance Simulation::energy() const {
+    EnergyBalance e;
+    const auto& a = automata;
+    const double d = config.referenceSize;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        e.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
+        e.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
+    }
+    // Velocity Verlet's kinetic energy at a whole step, with v_(n-1/2) = v_n - dt/2 F_n/m and
+    // v_(n+1/2) = v_n + dt/2 F_n/m: (m/2) v_(n-1/2).v_(n+1/2) = (m/2) v_n^2 - dt^2 F_n^2/(8m). For a
+    // linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
+    // scheme; (m/2) v_n^2 alone oscillates by dt^2 F^2/8m (up to 3e-4 of the energy in the long run
+    // of issue 6, bounded, no drift). Prescribed automata (inverse mass 0) have no such term.
+    e.kinetic -= verletKineticTerm();
+    if (config.oneDimensional) {
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const auto& mi = materials[a.material[pairs.i[k]]];
+            const auto& mj = materials[a.material[pairs.j[k]]];
+            const double w =
+                0.5 * (mi.response.energy(pairs.eps[k]) + mj.response.energy(pairs.eps[k]));
+            e.elastic += w * pairs.area[k] * pairs.r0[k];
+        }
+    } else {
+        // Volumetric part per automaton, deviatoric and shear parts per pair side (s^2 + tau^2)/4G
+        // over the side's volume S q0 (the sides of an interior automaton add up to its energy).
+        if (config.manyBody)
+            for (std::size_t k = 0; k < a.size(); ++k)
+                e.elastic += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+        // Linked pairs only: an unlinked pair's s and tau are capped by its contact law and do not
+        // measure stored energy.
+        const auto& p = pairs;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            if (!p.active[k] || p.state[k] != PairState::Linked) continue;
+            const double Gi = materials[a.material[p.i[k]]].shearModulus;
+            const double Gj = materials[a.material[p.j[k]]].shearModulus;
+            e.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
+                                      p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
+            // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of s
+            // on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain) and
+            // that of tau over the arm's change from q0 (docs/physics-notes.md).
+            e.elastic += p.pathI[k] + p.pathJ[k];
+        }
+        e.elastic += hourglassEnergy() + contactEnergy();
+    }
+    e.viscous = ledger_.viscous;
+    e.plastic = ledger_.plastic;
+    e.fracture = ledger_.fracture;
+    e.friction = ledger_.friction;
+    e.damping = ledger_.damping;
+    e.boundaryWork = ledger_.boundary;
+    e.initial = ledger_.initial;
+    return e;
+}
+
+void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const {
+    const auto& a = automata;
+    const std::size_t bodies = std::max<std::size_t>(1, bodyNames.size());
+    kinetic.assign(bodies, 0.0);
+    elastic.assign(bodies, 0.0);
+    const double d = config.referenceSize;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        kinetic[a.body[k]] += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] +
+                                                 d * d / 8.0 * a.omega[k] * a.omega[k]);
+        if (!config.oneDimensional && config.manyBody)
+            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+    }
+    if (config.oneDimensional) {
+        elastic[0] = energy().elastic;
+        return;
+    }
+    const auto& p = pairs;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
+        const double Gi = materials[a.material[p.i[k]]].shearModulus;
+        const double Gj = materials[a.material[p.j[k]]].shearModulus;
+        elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
+        elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
+    }
+    // A contact's energy, each side's half to its body.
+    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
+        if (!p.active[k]) continue;
+        elastic[a.body[p.i[k]]] += contactHalfEnergy(k, p.i[k]);
+        elastic[a.body[p.j[k]]] += contactHalfEnergy(k, p.j[k]);
+    }
+}
+
+double Simulation::verletKineticTerm() const {
+    const auto& a = automata;
+    double t = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        t += a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
+             a.torque[k] * a.torque[k] * a.invInertia[k];
+    return 0.125 * dt_ * dt_ * t;
+}
+
+// Each side's hourglass term hg = h K' r (r the residual of the fit) stores (S q0/2) h K' r^2 =
+// (S q0/2) hg^2/(h K'): for a fixed K' and pair direction the side force is its gradient, so it is
+// elastic energy like the pair springs' (without it the long run of issue 6 lost up to 6e-4 of its
+// energy whenever the pulse deformed the lattice non-affinely).
+double Simulation::hourglassSideEnergy(std::size_t k) const {
+    const auto& p = pairs;
+    const auto& a = automata;
+    const double h = config.hourglass;
+    if (!(h > 0.0) || config.oneDimensional || !p.active[k] || p.state[k] != PairState::Linked) return 0.0;
+    double e = 0.0;
+    e += laws::hourglassEnergy(p.area[k], p.q0i[k], p.hgI[k], h * a.tangentK[static_cast<std::size_t>(p.i[k])]);
+    e += laws::hourglassEnergy(p.area[k], p.q0j[k], p.hgJ[k], h * a.tangentK[static_cast<std::size_t>(p.j[k])]);
+    return e;
+}
+
+// What contact k holds is S r0 times the mean of its two materials' contact energy densities at
+// eps = h/r0 (MaterialModel::contactEnergy; stagePairForces2D): the half of automaton id's side.
+double Simulation::contactHalfEnergy(std::size_t k, std::int32_t id) const {
+    const auto& p = pairs;
+    const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
+    return 0.5 * p.area[k] * p.r0[k] * materials[automata.material[id]].contactEnergy(eps);
+}
+
+double Simulation::contactEnergy() const {
+    const auto& p = pairs;
+    double e = 0.0;
+    for (std::size_t k = latticePairs_; k < p.size(); ++k)
+        if (p.active[k]) e += contactHalfEnergy(k, p.i[k]) + contactHalfEnergy(k, p.j[k]);
+    return e;
+}
+
+double Simulation::hourglassEnergy() const {
+    double e = 0.0;
+    for (std::size_t k = 0; k < latticePairs_; ++k) e += hourglassSideEnergy(k);
+    return e;
+}
+
+void Simulation::checkEnergy() {
+    EnergyBalance e = energy();
+    // The blow-up check uses (m/2) v_n^2: the leapfrog form is no energy once dt is past the
+    // stability limit (it can turn negative there), which is what this check is for.
+    e.kinetic += verletKineticTerm();
+    const double input = e.initial + std::max(e.boundaryWork, 0.0);
+    double scale = 0.0;
+    for (std::size_t k = 0; k < automata.size(); ++k) {
+        const double c = materials[automata.material[k]].c0;
+        scale += automata.mass[k] * c * c;
+    }
+    const double slack = 1e-9 * scale;
+    if (!(e.mechanical() <= config.energyBlowUpFactor * input + slack)) {
+        std::int64_t worst = 0;
+        double worstKe = -1.0;
+        for (std::size_t k = 0; k < automata.size(); ++k) {
+            const double ke = automata.mass[k] * (automata.vx[k] * automata.vx[k] +
+                                                  automata.vy[k] * automata.vy[k]);
+            if (!(ke <= worstKe)) {
+                worstKe = ke;
+                worst = static_cast<std::int64_t>(k);
+            }
+        }
+        stop(Instability::Kind::EnergyBlowUp, worst, "total mechanical energy (J)", e.mechanical(),
+             time_);
+    }
+}
+
+} // namespace mca

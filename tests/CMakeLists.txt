@@ -31,6 +31,7 @@ mca_add_test(tst_SolverRunner LABEL core)
 mca_add_test(tst_Stability LABEL core)
 mca_add_test(tst_Solver LABEL core)
 mca_add_test(tst_Golden LABEL core)
+mca_add_test(tst_Laws LABEL core)
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (DESIGN.md traps: a shown QOpenGLWidget crashes Qt 6.4 under the

@@ -9,6 +9,7 @@
 // fields of materials, the 2D solver switches and the seed, the one-section-per-type rule, the
 // materials named by every body, and the cross-field check of body sizes against automaton_size.
 #include "mca/SceneIO.hpp"
+#include "mca/SceneKind.hpp"
 
 #include <QDir>
 #include <QFile>
@@ -238,6 +239,7 @@ private slots:
     void commentKeysIgnored();
     void docListsEveryKey();
     void enumNames();
+    void schemaTables();
     // The 2D schema.
     void compressionDefaults();
     void penetrationDefaults();
@@ -807,6 +809,35 @@ void tst_SceneIO::docListsEveryKey() {
         }
     }
     for (const char* topic : {"--set", "preset", "_"}) QVERIFY(doc.contains(topic));
+}
+
+// The schema tables (SceneKind.hpp) that read the scene: every field they describe has a help text
+// (the GUI's tooltips) and a row in docs/scene-format.md, and is found by its concrete path.
+void tst_SceneIO::schemaTables() {
+    const QString doc = readText(kSourceDir + "/docs/scene-format.md");
+    for (const SceneKind* kind : sceneKinds()) {
+        QCOMPARE(QString(toString(kind->type)), QString(kind->name));
+        QCOMPARE(&sceneKind(kind->type), kind);
+        QCOMPARE(findSceneKind(kind->name), kind);
+        const auto fields = sceneSchema(kind->type);
+        QVERIFY(fields.size() > 20);
+        for (const SchemaField& f : fields) {
+            const QString path = QString::fromStdString(f.path);
+            QVERIFY2(f.help && *f.help, qPrintable(path + " has no help text"));
+            const QString key = path.mid(path.lastIndexOf('.') + 1);
+            const QRegularExpression row("^\\|\\s*`" + QRegularExpression::escape(key) + "`\\s*\\|",
+                                         QRegularExpression::MultilineOption);
+            QVERIFY2(doc.contains(row), qPrintable("docs/scene-format.md has no table row for " + path));
+        }
+    }
+    QVERIFY(!findSceneKind("sphere"));
+    const auto width = findSceneField(SceneType::Penetration, "penetration.plates.1.width");
+    QVERIFY(width && width->required && std::string(width->unit) == "m");
+    const auto b = findSceneField(SceneType::Chain, "materials.steel.b");
+    QVERIFY(b && !b->required);
+    const auto end = findSceneField(SceneType::Compression, "compression.sides");
+    QVERIFY(end && end->choices == std::vector<std::string>({"periodic", "constrained"}));
+    QVERIFY(!findSceneField(SceneType::Chain, "compression.width"));
 }
 
 void tst_SceneIO::enumNames() {

@@ -1,6 +1,9 @@
 // SceneTypes: the chain's rows and the 2D scene family's (compression specimen, rod and plates).
-// The penetration form edits every plate (a list: add, remove, each plate's fields).
+// The penetration form edits every plate (a list: add, remove, each plate's fields). A row's help
+// text, when it gives none, is the field's help in the core's schema table.
 #include "SceneTypes.hpp"
+
+#include "mca/SceneKind.hpp"
 
 #include <cmath>
 
@@ -14,28 +17,20 @@ QList<SceneTypeUi> makeTypes() {
                             {"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
                              "boundary_work_J"},
                             "Time (\u00b5s)", "Energy (J)", 1e6, 1.0};
-    const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {},
-                         "Automaton size d: the chain's spacing, the 2D lattice's disc diameter."};
-    const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {},
-                            "Simulated time at which the run stops."};
+    const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {}};
+    const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {}};
     const FieldSpec response{"solver.response", "Response law", K::Choice, "", 1.0,
-                             {"linear", "shock_adiabat"},
-                             "Pair response: linear (K eps) or the shock adiabat "
-                             "(K eps / (1 + b eps)^2)."};
+                             {}};
 
     SceneTypeUi chain;
     chain.type = "chain";
     chain.title = "1D chain";
     chain.defaultScene = "chain-linear.json";
     chain.fields = {
-        {"chain.automata", "Automata", K::Integer, "", 1.0, {},
-         "Number of automata N, the driven and the end one included; the chain is (N - 1) d long."},
-        {"chain.material", "Material", K::Material, "", 1.0, {},
-         "Material of every automaton: a preset or a material of the scene."},
-        {"chain.driven_velocity", "Driven velocity", K::Number, "m/s", 1.0, {},
-         "Velocity imposed on automaton 0; positive compresses the chain."},
-        {"chain.right_end", "Right end", K::Choice, "", 1.0, {"fixed", "free"},
-         "The last automaton is held (the wave reflects as compression) or free (as tension)."},
+        {"chain.automata", "Automata", K::Integer, "", 1.0, {}},
+        {"chain.material", "Material", K::Material, "", 1.0, {}},
+        {"chain.driven_velocity", "Driven velocity", K::Number, "m/s", 1.0, {}},
+        {"chain.right_end", "Right end", K::Choice, "", 1.0, {}},
         size, endTime, response,
     };
     chain.plots = {
@@ -49,18 +44,15 @@ QList<SceneTypeUi> makeTypes() {
     compression.title = "2D compression specimen";
     compression.defaultScene = "compression.json";
     compression.fields = {
-        {"compression.width", "Width", K::Number, "mm", 1e3, {}, "Width of the specimen (x)."},
-        {"compression.height", "Height", K::Number, "mm", 1e3, {}, "Height of the specimen (y)."},
-        {"compression.material", "Material", K::Material, "", 1.0, {}, "Material of the specimen."},
-        {"compression.velocity", "Velocity", K::Number, "m/s", 1.0, {},
-         "Velocity imposed on the top layer."},
-        {"compression.loading", "Loading", K::Choice, "", 1.0, {"normal", "shear"},
-         "Direction of the driven top layer."},
-        {"compression.sides", "Sides", K::Choice, "", 1.0, {"periodic", "constrained"},
-         "Left and right sides: periodic, or constrained (V_x = 0)."},
+        {"compression.width", "Width", K::Number, "mm", 1e3, {}},
+        {"compression.height", "Height", K::Number, "mm", 1e3, {}},
+        {"compression.material", "Material", K::Material, "", 1.0, {}},
+        {"compression.velocity", "Velocity", K::Number, "m/s", 1.0, {}},
+        {"compression.loading", "Loading", K::Choice, "", 1.0, {}},
+        {"compression.sides", "Sides", K::Choice, "", 1.0, {}},
         size, endTime, response,
-        {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}, "Radial-return plasticity."},
-        {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}, "Pairs may become unlinked."},
+        {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}},
+        {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}},
     };
     compression.plots = {
         {"Driven-end stress vs deformation", "deformation", {"driven_end_compressive_stress_Pa",
@@ -76,26 +68,21 @@ QList<SceneTypeUi> makeTypes() {
     penetration.list.itemTitle = "Plate %1";
     penetration.list.addLabel = "Add plate";
     penetration.list.fields = {
-        {"thickness", "Thickness", K::Number, "mm", 1e3, {}, "Thickness of the plate (along y)."},
-        {"width", "Width", K::Number, "mm", 1e3, {},
-         "Width of the plate (along x, centred on the rod's axis)."},
-        {"gap", "Gap above", K::Number, "mm", 1e3, {},
-         "Free space between this plate and the one above it."},
-        {"material", "Material", K::Material, "", 1.0, {}, "Material of the plate."},
-        {"orientation", "Lattice orientation", K::Number, "\u00b0", 1.0, {},
-         "Rotation of the plate's lattice: 0 puts close-packed rows along x, 30 along y."},
+        {"thickness", "Thickness", K::Number, "mm", 1e3, {}},
+        {"width", "Width", K::Number, "mm", 1e3, {}},
+        {"gap", "Gap above", K::Number, "mm", 1e3, {}},
+        {"material", "Material", K::Material, "", 1.0, {}},
+        {"orientation", "Lattice orientation", K::Number, "\u00b0", 1.0, {}},
     };
     penetration.list.notOnFirst = {"gap"};
     penetration.fields = {
-        {"penetration.rod.velocity", "Rod velocity", K::Number, "m/s", 1.0, {}, "Impact speed."},
-        {"penetration.rod.length", "Rod length", K::Number, "mm", 1e3, {}, "Length of the rod."},
-        {"penetration.rod.width", "Rod width", K::Number, "mm", 1e3, {}, "Width of the rod."},
+        {"penetration.rod.velocity", "Rod velocity", K::Number, "m/s", 1.0, {}},
+        {"penetration.rod.length", "Rod length", K::Number, "mm", 1e3, {}},
+        {"penetration.rod.width", "Rod width", K::Number, "mm", 1e3, {}},
         {"penetration.rod.standoff", "Rod stand-off", K::Number, "mm", 1e3, {},
          "Gap between the rod's nose and the first plate at t = 0 (drag the rod in the view)."},
-        {"penetration.rod.obliquity", "Obliquity", K::Number, "\u00b0", 1.0, {},
-         "Angle between the rod's axis and the plate normal."},
-        {"penetration.rod.material", "Rod material", K::Material, "", 1.0, {},
-         "Material of the rod."},
+        {"penetration.rod.obliquity", "Obliquity", K::Number, "\u00b0", 1.0, {}},
+        {"penetration.rod.material", "Rod material", K::Material, "", 1.0, {}},
         size, endTime, response,
     };
     penetration.plots = {
@@ -107,25 +94,40 @@ QList<SceneTypeUi> makeTypes() {
     return {chain, compression, penetration};
 }
 
+// The help texts and the choices a row leaves empty come from the core's schema tables
+// (SceneKind.hpp), which also read and write the scene files.
+void fillHelp(SceneType type, const QString& prefix, QList<FieldSpec>& fields) {
+    for (FieldSpec& f : fields) {
+        const auto field = findSceneField(type, (prefix + f.path).toStdString());
+        if (!field) continue;
+        if (f.help.isEmpty()) f.help = QString::fromUtf8(field->help);
+        if (f.kind == FieldSpec::Kind::Choice && f.choices.isEmpty())
+            for (const std::string& c : field->choices) f.choices << QString::fromStdString(c);
+    }
+}
+
+QList<SceneTypeUi> withCoreHelp(QList<SceneTypeUi> types) {
+    for (SceneTypeUi& t : types) {
+        const SceneKind* kind = findSceneKind(t.type.toStdString());
+        if (!kind) continue;
+        fillHelp(kind->type, "", t.fields);
+        fillHelp(kind->type, t.list.arrayPath + ".0.", t.list.fields);
+    }
+    return types;
+}
+
 QList<FieldSpec> makeMaterialFields() {
     using K = FieldSpec::Kind;
     return {
-        {"density", "Density", K::Number, "kg/m\u00b3", 1.0, {}, "Initial density rho0."},
-        {"c0", "Sound speed c0", K::Number, "m/s", 1.0, {},
-         "Bulk sound speed: the intercept of the shock adiabat D = c0 + b U; K = rho0 c0^2."},
-        {"b", "Slope b", K::Number, "", 1.0, {}, "Slope of the D-U shock adiabat."},
-        {"shear_modulus", "Shear modulus G", K::Number, "GPa", 1e-9, {}, "Shear modulus G."},
-        {"yield_stress", "Yield stress", K::Number, "MPa", 1e-6, {},
-         "Initial yield stress (used from the 2D plasticity stage on)."},
-        {"hardening_modulus", "Hardening modulus H", K::Number, "GPa", 1e-9, {},
-         "Linear hardening: sigma_Y = xi sigma_Y0 + H eps_p; 0 is perfectly plastic."},
-        {"tensile_strength", "Tensile strength", K::Number, "GPa", 1e-9, {},
-         "Fracture: a linked pair unlinks when its central stress in tension reaches it (times the "
-         "weaker automaton's xi); 0 switches this criterion off."},
-        {"failure_strain", "Failure strain", K::Number, "", 1.0, {},
-         "Fracture: a linked pair unlinks when its automata's mean plastic strain reaches it; 0: off."},
-        {"compressive_strength", "Compressive strength", K::Number, "GPa", 1e-9, {},
-         "Fracture: the Drucker-Prager pair criterion's sigma_c; 0: off."},
+        {"density", "Density", K::Number, "kg/m\u00b3", 1.0, {}},
+        {"c0", "Sound speed c0", K::Number, "m/s", 1.0, {}},
+        {"b", "Slope b", K::Number, "", 1.0, {}},
+        {"shear_modulus", "Shear modulus G", K::Number, "GPa", 1e-9, {}},
+        {"yield_stress", "Yield stress", K::Number, "MPa", 1e-6, {}},
+        {"hardening_modulus", "Hardening modulus H", K::Number, "GPa", 1e-9, {}},
+        {"tensile_strength", "Tensile strength", K::Number, "GPa", 1e-9, {}},
+        {"failure_strain", "Failure strain", K::Number, "", 1.0, {}},
+        {"compressive_strength", "Compressive strength", K::Number, "GPa", 1e-9, {}},
         {"scatter.distribution", "Scatter", K::Choice, "", 1.0, {"none", "uniform", "normal", "weibull"},
          "Strength scatter: each automaton draws a multiplier xi of its yield stress and fracture "
          "thresholds (none, uniform on 1 +- w, normal with CV w, Weibull of modulus w, mean 1); "
@@ -171,7 +173,7 @@ QList<FieldSpec> SceneTypeUi::expandFields(const Json& doc) const {
 }
 
 const QList<SceneTypeUi>& sceneTypes() {
-    static const QList<SceneTypeUi> types = makeTypes();
+    static const QList<SceneTypeUi> types = withCoreHelp(makeTypes());
     return types;
 }
 
@@ -182,7 +184,11 @@ const SceneTypeUi& sceneTypeUi(const QString& type) {
 }
 
 const QList<FieldSpec>& materialFieldSpecs() {
-    static const QList<FieldSpec> fields = makeMaterialFields();
+    static const QList<FieldSpec> fields = [] {
+        QList<FieldSpec> f = makeMaterialFields();
+        fillHelp(SceneType::Chain, "materials.m.", f); // the same material table for every type
+        return f;
+    }();
     return fields;
 }
 

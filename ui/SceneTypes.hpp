@@ -37,8 +37,8 @@ struct FieldSpec {
     Kind kind = Kind::Number;
     QString unit;    // display unit, "" when dimensionless
     double perSi = 1.0;
-    QStringList choices;
-    QString help;    // tooltip: what the field means
+    QStringList choices{}; // empty: the core's schema table gives them (SceneKind.hpp)
+    QString help{};        // tooltip: what the field means; empty: the core's schema table's
     // Set on the rows expandFields() makes for one item of a list (a plate): the item's index.
     int item = -1;
 };

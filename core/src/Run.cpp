@@ -91,6 +91,100 @@ void writeAutomata(const fs::path& path, Simulation& sim) {
     f.commit();
 }
 
+// What a run writes as it goes: history.csv (from the scene's SeriesSampler, the GUI's series)
+// and profiles.csv (the chain's velocity profiles at output.profile_times). Without files, no
+// history row is sampled (so a recorder that samples at rows, the penetration's, sees none).
+class RunRecords {
+public:
+    RunRecords(const SceneDesc& scene, const Simulation& sim, const fs::path& dir, bool files)
+        : series_(scene, sim, static_cast<std::int64_t>(estimatedSteps(scene, sim))),
+          lastEnergy_(sim.energy()), profileTimes_(scene.output.profileTimes) {
+        std::sort(profileTimes_.begin(), profileTimes_.end());
+        if (!files) return;
+        history_.open(dir / "history.csv");
+        std::fprintf(history_.get(), "%s\n", series_.header().c_str());
+        if (!profileTimes_.empty() && recorder().profileHeader()) {
+            profiles_.open(dir / "profiles.csv");
+            std::fprintf(profiles_.get(), "%s\n", recorder().profileHeader());
+        }
+    }
+    SceneRecorder& recorder() { return series_.recorder(); }
+    // A row of the state now, once per step.
+    void historyRow(const Simulation& sim) {
+        if (!history_.isOpen() || lastRowStep_ == sim.steps()) return;
+        lastRowStep_ = sim.steps();
+        lastEnergy_ = sim.energy();
+        row_.clear();
+        series_.sample(sim, row_);
+        series_.writeRow(history_.get(), row_.data());
+        std::fputc('\n', history_.get());
+    }
+    // The profiles whose time has come.
+    void profilesDue(const Simulation& sim) {
+        while (nextProfile_ < profileTimes_.size() && sim.time() >= profileTimes_[nextProfile_]) {
+            if (profiles_.isOpen()) recorder().writeProfile(profiles_.get(), sim);
+            ++nextProfile_;
+        }
+    }
+    // The energy balance of the last row, a state known to be whole (for the summary of a run
+    // stopped by a non-finite value, whose state is then half-updated).
+    const EnergyBalance& lastEnergy() const { return lastEnergy_; }
+    void commit() {
+        history_.commit();
+        profiles_.commit();
+    }
+
+private:
+    SeriesSampler series_;
+    PartialFile history_, profiles_;
+    std::vector<double> row_;
+    std::int64_t lastRowStep_ = -1;
+    EnergyBalance lastEnergy_;
+    std::vector<double> profileTimes_;
+    std::size_t nextProfile_ = 0;
+};
+
+struct RunTimes {
+    double dtInitial = 0.0, loopSeconds = 0.0, wallSeconds = 0.0;
+};
+
+// The summary fields every scene has: status, counts, cost and the solver settings.
+void summarizeRun(RunReport& report, const SceneDesc& scene, const Simulation& sim,
+                  const RunTimes& times) {
+    nlohmann::json& s = report.summary;
+    s["scene"] = scene.name;
+    s["type"] = toString(scene.type);
+    if (sim.stopped()) {
+        report.status = RunReport::Status::Unstable;
+        report.message = sim.instability()->message();
+        const Instability& in = *sim.instability();
+        s["status"] = "unstable";
+        s["message"] = report.message;
+        s["instability"] = {{"automaton", in.automaton}, {"time", in.time}, {"step", in.step},
+                            {"quantity", in.quantity}, {"value", in.value}};
+    } else {
+        s["status"] = "completed";
+    }
+    s["end_time"] = scene.solver.endTime;
+    s["final_time"] = sim.time();
+    const auto steps = sim.steps();
+    s["steps"] = steps;
+    s["automata"] = sim.automata.size();
+    s["pairs"] = sim.pairs.size();
+    s["wall_seconds"] = times.wallSeconds;
+    const auto automata = static_cast<double>(sim.automata.size());
+    s["automaton_steps_per_second"] =
+        times.loopSeconds > 0 ? automata * static_cast<double>(steps) / times.loopSeconds : 0.0;
+    s["time_step_initial"] = times.dtInitial;
+    s["time_step_final"] = sim.dt();
+    nlohmann::json stageSeconds = nlohmann::json::object();
+    for (const auto& st : sim.stages) stageSeconds[st.name] = st.seconds;
+    s["stage_seconds"] = stageSeconds;
+    s["automaton_size"] = scene.solver.automatonSize;
+    s["time_step_factor"] = scene.solver.timeStepFactor;
+    s["seed"] = scene.solver.seed;
+}
+
 } // namespace
 
 void prepareOutputDir(const std::string& outDir, bool overwrite) {
@@ -127,47 +221,14 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     const fs::path dir(options.outDir);
     const bool files = !options.outDir.empty();
     if (files) writeWholeFile(dir / "scene.json", sceneToJson(scene));
+    RunRecords records(scene, *sim, dir, files);
+    SceneRecorder& scenario = records.recorder();
 
-    SeriesSampler series(scene, *sim, static_cast<std::int64_t>(estimatedSteps(scene, *sim)));
-    SceneRecorder& scenario = series.recorder();
-    std::vector<double> row;
-
-    PartialFile history, profiles;
-    std::int64_t lastRowStep = -1;
-    // The energy balance of the last state known to be whole, for the summary of a run stopped by
-    // a non-finite value (whose state is then half-updated).
-    EnergyBalance lastEnergy = sim->energy();
-    auto writeHistoryRow = [&] {
-        if (!history.isOpen() || lastRowStep == sim->steps()) return;
-        lastRowStep = sim->steps();
-        lastEnergy = sim->energy();
-        row.clear();
-        series.sample(*sim, row);
-        series.writeRow(history.get(), row.data());
-        std::fputc('\n', history.get());
-    };
-    if (files) {
-        history.open(dir / "history.csv");
-        std::fprintf(history.get(), "%s\n", series.header().c_str());
-        if (!scene.output.profileTimes.empty() && scenario.profileHeader()) {
-            profiles.open(dir / "profiles.csv");
-            std::fprintf(profiles.get(), "%s\n", scenario.profileHeader());
-        }
-    }
-    std::vector<double> profileTimes = scene.output.profileTimes;
-    std::sort(profileTimes.begin(), profileTimes.end());
-    std::size_t nextProfile = 0;
-    auto profilesDue = [&] {
-        while (nextProfile < profileTimes.size() && sim->time() >= profileTimes[nextProfile]) {
-            if (profiles.isOpen()) scenario.writeProfile(profiles.get(), *sim);
-            ++nextProfile;
-        }
-    };
-
-    writeHistoryRow();
-    profilesDue();
+    records.historyRow(*sim);
+    records.profilesDue(*sim);
     double nextHistory = scene.output.historyInterval;
-    const double dtInitial = sim->dt();
+    RunTimes times;
+    times.dtInitial = sim->dt();
     bool warned = false;
     auto lastProgress = Clock::now();
     const auto automata = static_cast<double>(sim->automata.size());
@@ -192,66 +253,35 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         if (sim->stopped()) break;
         scenario.everyStep(*sim);
         if (sim->time() >= nextHistory) {
-            writeHistoryRow();
+            records.historyRow(*sim);
             nextHistory += scene.output.historyInterval;
             if (nextHistory <= sim->time()) nextHistory = sim->time() + scene.output.historyInterval;
         }
-        profilesDue();
+        records.profilesDue(*sim);
         if (!warned && !sim->cappedWarning().empty()) {
             warned = true;
             if (options.onWarning) options.onWarning(sim->cappedWarning());
         }
         if ((sim->steps() & 63) == 0) progress(false);
     }
-    const double loopSeconds = std::chrono::duration<double>(Clock::now() - loopStart).count();
+    times.loopSeconds = std::chrono::duration<double>(Clock::now() - loopStart).count();
     // The final state is always in the history, unless a non-finite value stopped the run inside a
     // step: that state is half-updated, and the last row written (finite) stays the last one.
     const bool brokenState =
         sim->stopped() && sim->instability()->kind == Instability::Kind::NonFinite;
-    if (!brokenState) writeHistoryRow();
+    if (!brokenState) records.historyRow(*sim);
     progress(true);
 
     RunReport report;
     nlohmann::json& s = report.summary;
-    s["scene"] = scene.name;
-    s["type"] = toString(scene.type);
-    if (sim->stopped()) {
-        report.status = RunReport::Status::Unstable;
-        report.message = sim->instability()->message();
-        const Instability& in = *sim->instability();
-        s["status"] = "unstable";
-        s["message"] = report.message;
-        s["instability"] = {{"automaton", in.automaton}, {"time", in.time}, {"step", in.step},
-                            {"quantity", in.quantity}, {"value", in.value}};
-    } else {
-        s["status"] = "completed";
-    }
-    s["end_time"] = endTime;
-    s["final_time"] = sim->time();
-    const auto steps = sim->steps();
-    s["steps"] = steps;
-    s["automata"] = sim->automata.size();
-    s["pairs"] = sim->pairs.size();
-    const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
-    s["wall_seconds"] = wall;
-    s["automaton_steps_per_second"] =
-        loopSeconds > 0 ? automata * static_cast<double>(steps) / loopSeconds : 0.0;
-    s["time_step_initial"] = dtInitial;
-    s["time_step_final"] = sim->dt();
-    nlohmann::json stageSeconds = nlohmann::json::object();
-    for (const auto& st : sim->stages) stageSeconds[st.name] = st.seconds;
-    s["stage_seconds"] = stageSeconds;
-
-    s["automaton_size"] = scene.solver.automatonSize;
-    s["time_step_factor"] = scene.solver.timeStepFactor;
-    s["seed"] = scene.solver.seed;
+    times.wallSeconds = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    summarizeRun(report, scene, *sim, times);
     scenario.summarize(s, *sim);
     s["capped_automata"] = sim->cappedAutomata();
-    summarizeEnergy(s, brokenState ? lastEnergy : sim->energy());
+    summarizeEnergy(s, brokenState ? records.lastEnergy() : sim->energy());
 
     if (files) {
-        history.commit();
-        profiles.commit();
+        records.commit();
         if (sceneKind(scene.type).twoD && !brokenState)
             writeAutomata(dir / "automata.csv", *sim);
         writeWholeFile(dir / "summary.json", s.dump(2) + "\n");

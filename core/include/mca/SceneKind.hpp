@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -72,6 +73,7 @@ struct SchemaField {
     const char* unit; // of its range ("" when dimensionless or not a number)
     const char* help;
     bool required;
+    std::vector<std::string> choices; // the allowed names of a choice, else empty
 };
 
 struct SceneKind {
@@ -104,8 +106,8 @@ const SceneKind* findSceneKind(std::string_view name);
 // Every field of a scene of this type that a schema table describes: the materials' numeric
 // fields, the type's section, the solver and the output.
 std::vector<SchemaField> sceneSchema(SceneType type);
-// The help text of the field at `path` ("penetration.plates.1.width", "materials.steel.b"), or ""
-// when no table describes it.
-std::string sceneFieldHelp(SceneType type, std::string_view path);
+// The field at `path` ("penetration.plates.1.width", "materials.steel.b"), or nothing when no
+// table describes it.
+std::optional<SchemaField> findSceneField(SceneType type, std::string_view path);
 
 } // namespace mca

@@ -36,7 +36,7 @@ std::vector<SchemaField> sceneSchema(SceneType type) {
     return fields;
 }
 
-std::string sceneFieldHelp(SceneType type, std::string_view path) {
+std::optional<SchemaField> findSceneField(SceneType type, std::string_view path) {
     // Indices of list items and material names become "*".
     std::string pattern;
     std::size_t start = 0;
@@ -48,9 +48,9 @@ std::string sceneFieldHelp(SceneType type, std::string_view path) {
         pattern += std::string(segment ? "." : "") + (index || materialName ? "*" : std::string(seg));
         start = dot + 1;
     }
-    for (const SchemaField& f : sceneSchema(type))
-        if (f.path == pattern) return f.help;
-    return {};
+    for (SchemaField& f : sceneSchema(type))
+        if (f.path == pattern) return std::move(f);
+    return std::nullopt;
 }
 
 const char* toString(SceneType type) {

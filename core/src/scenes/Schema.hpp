@@ -289,7 +289,8 @@ template <class T> void writeFields(Table<T> table, const T& t, Json& j) {
 template <class T>
 void describe(Table<T> table, const std::string& path, std::vector<SchemaField>& out) {
     for (const Field<T>& f : table)
-        out.push_back({join(path, f.key), f.range.unit, f.help, f.presence == Presence::Required});
+        out.push_back({join(path, f.key), f.range.unit, f.help, f.presence == Presence::Required,
+                       f.choices ? f.choices() : std::vector<std::string>{}});
 }
 
 template <class T> Json writeObject(Table<T> table, const T& t) {

@@ -46,6 +46,14 @@ struct Row {
     bool pass = true;
 };
 
+// The options of a run whose files go to dir (replacing an earlier run's).
+RunOptions runInto(const fs::path& dir) {
+    RunOptions ro;
+    ro.outDir = dir.string();
+    ro.overwrite = true;
+    return ro;
+}
+
 std::string fmt(const char* f, double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, f, v);
@@ -268,13 +276,9 @@ void impactVelocity(std::vector<Row>& rows, const fs::path& out, bool quick) {
         s.solver.endTime = 40e-6;
         s.output.historyInterval = 0.5e-6;
         const fs::path dir = out / ("impact-" + std::to_string(static_cast<int>(u)));
-        RunOptions ro;
-        ro.outDir = dir.string();
-        ro.overwrite = true;
-        Row r;
-        r.part = "2 impact velocity";
-        r.item = fmt("penetration %.0f m/s", u);
-        r.criterion = "completed |err| < 2 %, or exit 3 with a message; no NaN";
+        const RunOptions ro = runInto(dir);
+        Row r{"2 impact velocity", fmt("penetration %.0f m/s", u), "", "",
+              "completed |err| < 2 %, or exit 3 with a message; no NaN"};
         const auto t0 = Clock::now();
         try {
             const RunReport rep = runScene(s, ro);
@@ -311,13 +315,9 @@ void extremeCompression(std::vector<Row>& rows, const fs::path& out) {
         const double length = (s.chain.automata - 1) * s.solver.automatonSize;
         s.solver.endTime = 0.75 * length / u; // the driven end moves at u, the far end is fixed
         const fs::path dir = out / ("compression-" + std::to_string(static_cast<int>(u)));
-        RunOptions ro;
-        ro.outDir = dir.string();
-        ro.overwrite = true;
-        Row r;
-        r.part = "3 extreme compression";
-        r.item = fmt("chain to 0.75, %.0f m/s", u);
-        r.criterion = "completed, capped > 0, round-trip mean stress non-decreasing within 1 %";
+        const RunOptions ro = runInto(dir);
+        Row r{"3 extreme compression", fmt("chain to 0.75, %.0f m/s", u), "", "",
+              "completed, capped > 0, round-trip mean stress non-decreasing within 1 %"};
         try {
             const RunReport rep = runScene(s, ro);
             const FileCheck fc = checkRunFiles(dir, rep.summary);

@@ -88,6 +88,16 @@ StrainFit fit(const Normal& s) {
                      s.b(2));
 }
 
+// Whether a strain fit recovered (exx, eyy, exy) to 1e-12 of their size; the message names the
+// component that missed.
+QByteArray fitMiss(const mca::laws::StrainFit& f, double exx, double eyy, double exy) {
+    const double scale = std::max({std::abs(exx), std::abs(eyy), std::abs(exy)});
+    if (!(std::abs(f.exx - exx) <= 1e-12 * scale)) return msg("exx", f.exx, exx);
+    if (!(std::abs(f.eyy - eyy) <= 1e-12 * scale)) return msg("eyy", f.eyy, eyy);
+    if (!(std::abs(f.exy - exy) <= 1e-12 * scale)) return msg("exy (tensor shear)", f.exy, exy);
+    return {};
+}
+
 } // namespace
 
 class tst_Laws : public QObject {
@@ -660,10 +670,8 @@ void tst_Laws::fitStrainHexagonalAffine() {
         }
         const StrainFit f = fit(normalEquations(angles, strains));
         QVERIFY(f.ok);
-        const double scale = std::max({std::abs(exx), std::abs(eyy), std::abs(exy)});
-        QVERIFY2(std::abs(f.exx - exx) <= 1e-12 * scale, msg("exx", f.exx, exx));
-        QVERIFY2(std::abs(f.eyy - eyy) <= 1e-12 * scale, msg("eyy", f.eyy, eyy));
-        QVERIFY2(std::abs(f.exy - exy) <= 1e-12 * scale, msg("exy (tensor shear)", f.exy, exy));
+        const QByteArray miss = fitMiss(f, exx, eyy, exy);
+        QVERIFY2(miss.isEmpty(), miss.constData());
     }
     // A surface automaton keeps three of the six (0, 60, 120 degrees): still exact.
     const std::vector<double> three{0.0, std::numbers::pi / 3.0, 2.0 * std::numbers::pi / 3.0};
@@ -700,10 +708,8 @@ void tst_Laws::fitStrainRandomAgainstEigen() {
         }
         const StrainFit fa = fit(normalEquations(angles, affine));
         QVERIFY(fa.ok);
-        const double scale = std::max({std::abs(exx), std::abs(eyy), std::abs(exy)});
-        QVERIFY2(std::abs(fa.exx - exx) <= 1e-12 * scale, msg("exx", fa.exx, exx));
-        QVERIFY2(std::abs(fa.eyy - eyy) <= 1e-12 * scale, msg("eyy", fa.eyy, eyy));
-        QVERIFY2(std::abs(fa.exy - exy) <= 1e-12 * scale, msg("exy", fa.exy, exy));
+        const QByteArray miss = fitMiss(fa, exx, eyy, exy);
+        QVERIFY2(miss.isEmpty(), miss.constData());
 
         const Normal ne = normalEquations(angles, noisy);
         const StrainFit fn = fit(ne);

@@ -48,7 +48,7 @@ void Simulation::initialise() {
     } else {
         initialise2D();
     }
-    ledger_.lastDrivenPower = drivenPower();
+    lastDrivenPower_ = drivenPower();
     dt_ = 0.0;
     updateTimeStep();
     ledger_.initial = 0.0;

@@ -250,18 +250,11 @@ private:
     double stiffest1D_ = 0.0;         // the chain's max K'/rho over its cells at the last dt update
     std::int64_t brokenPairs_ = 0;
     std::size_t latticePairs_ = 0;
-    // The running sums of the energy balance (energy()), J, and the powers of the last step, W.
-    struct Ledger {
-        double plastic = 0.0;   // dissipated by the radial return
-        double fracture = 0.0;  // released when pairs unlinked
-        double friction = 0.0;  // done by the tangential force of contacts
-        double damping = 0.0;   // removed by damped and absorbing edges
-        double viscous = 0.0;   // dissipated by the artificial viscosity and the slip dashpot
-        double viscousPower = 0.0; // W absorbed by them in the last step
-        double boundary = 0.0;  // done by the prescribed-velocity automata
-        double lastDrivenPower = 0.0;
-        double initial = 0.0;   // E_mech at t = 0
-    } ledger_;
+    // The running sums of the energy balance (its dissipation, boundary work and initial energy;
+    // energy() adds the kinetic and elastic energy of the state), J.
+    EnergyBalance ledger_;
+    double viscousPower_ = 0.0;    // W absorbed by the viscosity and the slip dashpot, last step
+    double lastDrivenPower_ = 0.0; // W done by the driven automata at the end of the last step
     std::int64_t cappedCount_ = 0;
     std::string cappedWarning_;
     std::optional<Instability> instability_;

@@ -137,7 +137,7 @@ void Simulation::stageAutomatonVolume() {
         }
     }
     maxCompressionRate_ = maxRate;
-    ledger_.viscousPower = viscPower;
+    viscousPower_ = viscPower;
     // The stable dt is recomputed every few steps; a sudden stiffening (an impact driving automata
     // up the shock adiabat) must not wait for that: shrink at once when K' outgrew the last dt.
     if (maxTangent > step::kStiffeningTrigger * stiffestAtUpdate_) updateTimeStep2D();

@@ -69,7 +69,7 @@ void Simulation::stagePairResponse1D() {
         }
     }
     maxCompressionRate_ = maxRate;
-    ledger_.viscousPower = viscPower;
+    viscousPower_ = viscPower;
     // As in 2D: a piston driving the first cells up the shock adiabat must not wait for the next
     // scheduled dt update (at 1000 m/s the first cell reached K'/K ~ 3 within those steps).
     if (maxTangent > step::kStiffeningTrigger * stiffest1D_) updateTimeStep();

@@ -19,7 +19,8 @@ double Simulation::drivenPower() const {
 }
 
 EnergyBalance Simulation::energy() const {
-    EnergyBalance e;
+    EnergyBalance e = ledger_;
+    e.kinetic = e.elastic = 0.0;
     const auto& a = automata;
     const double d = config.referenceSize;
     for (std::size_t k = 0; k < a.size(); ++k) {
@@ -62,13 +63,6 @@ EnergyBalance Simulation::energy() const {
         }
         e.elastic += hourglassEnergy() + contactEnergy();
     }
-    e.viscous = ledger_.viscous;
-    e.plastic = ledger_.plastic;
-    e.fracture = ledger_.fracture;
-    e.friction = ledger_.friction;
-    e.damping = ledger_.damping;
-    e.boundaryWork = ledger_.boundary;
-    e.initial = ledger_.initial;
     return e;
 }
 

@@ -69,7 +69,7 @@ void Simulation::initialise2D() {
         a.fy[k] = fy;
         a.torque[k] = torque;
     }
-    ledger_.viscousPower = 0.0;
+    viscousPower_ = 0.0;
 }
 
 // The scratch of the step and the contact search, sized once (a contact list longer than this

@@ -208,7 +208,7 @@ void Simulation::stagePairForces2D() {
         ledger_.fracture += s.fractureEnergy;
         noteBrokenPairs(b);
     }
-    ledger_.viscousPower += dash;
+    viscousPower_ += dash;
 }
 
 // The automaton side of the pairs of block b that broke in this step, in pair order: the counts,

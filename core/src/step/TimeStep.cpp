@@ -72,10 +72,10 @@ void Simulation::updateTimeStep2D() {
 // What every step ends with, 1D and 2D: the viscous work and the boundary work of the step
 // (trapezoid over the driven automata's power), and the runaway check of the kick.
 void Simulation::endStep(bool finite) {
-    ledger_.viscous += ledger_.viscousPower * dt_;
+    ledger_.viscous += viscousPower_ * dt_;
     const double power = drivenPower();
-    ledger_.boundary += 0.5 * (power + ledger_.lastDrivenPower) * dt_;
-    ledger_.lastDrivenPower = power;
+    ledger_.boundaryWork += 0.5 * (power + lastDrivenPower_) * dt_;
+    lastDrivenPower_ = power;
     if (finite) return;
     // The first automaton with a non-finite velocity, or else the fastest.
     const auto& a = automata;

@@ -5,6 +5,7 @@
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
+#include <Eigen/Dense>
 #include <QtTest>
 
 #include <cmath>
@@ -62,6 +63,28 @@ void applyAffine(Simulation& sim, double exx, double eyy, double exy) {
     sim.stageAutomatonVolume();
     sim.stagePairTrialStress();
     sim.homogeniseStress();
+}
+
+// The in-plane stress tensor of automaton k recomputed from its pairs' state, independently of the
+// solver's homogenisation: sigma = (1/Omega0) sum over its linked pairs of S q0 (sigma_side n(x)n +
+// tau_side sym(n(x)t)), with the side's full central stress sigma_m + s + hg (the lattice identity
+// of formulation.md 6.5 makes sum S q0 n(x)n = Omega0 I for an interior automaton, so the mean
+// stress enters as sigma_m I).
+Eigen::Matrix2d stressFromPairs(const Simulation& sim, std::size_t k) {
+    const auto& a = sim.automata;
+    const auto& p = sim.pairs;
+    Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+    for (std::size_t q = 0; q < p.size(); ++q) {
+        if (p.state[q] != PairState::Linked || !p.active[q]) continue;
+        const bool sideJ = static_cast<std::size_t>(p.j[q]) == k;
+        if (!sideJ && static_cast<std::size_t>(p.i[q]) != k) continue;
+        const Eigen::Vector2d n(p.nx[q], p.ny[q]), t(-p.ny[q], p.nx[q]);
+        const double central = a.sigmaM[k] + (sideJ ? p.sJ[q] + p.hgJ[q] : p.sI[q] + p.hgI[q]);
+        const double tau = sideJ ? p.tauJ[q] : p.tauI[q];
+        const double weight = p.area[q] * (sideJ ? p.q0j[q] : p.q0i[q]) / a.volume0[k];
+        sigma += weight * (central * n * n.transpose() + tau * 0.5 * (n * t.transpose() + t * n.transpose()));
+    }
+    return sigma;
 }
 
 // First time each automaton's velocity component reaches `level` (linear interpolation), or NaN.
@@ -188,19 +211,29 @@ void tst_Lattice2D::affinePatchIsHooke() {
     const Moduli m = moduli(s.materials.at("steel-4340"));
     const double tr = exx + eyy;
     const double scale = 2 * m.G * 1e-5 + m.lambda * 1e-5;
+    // Hooke's law in plane strain for the strain e: sigma = 2G e + lambda tr(e) I, sigma_zz = lambda tr(e).
+    Eigen::Matrix2d e;
+    e << exx, exy, exy, eyy;
+    const Eigen::Matrix2d hooke = 2 * m.G * e + m.lambda * tr * Eigen::Matrix2d::Identity();
     int checked = 0;
     for (std::size_t k = 0; k < sim->automata.size(); ++k) {
         if (!interior(*sim, k)) continue;
         const auto& a = sim->automata;
         // Second-order terms of the finite (1e-5) strain are ~1e-5 of the stress.
         QVERIFY(std::abs(a.epsV[k] - tr) < 1e-9);
-        const double sxx = a.sigmaM[k] + a.dxx[k], syy = a.sigmaM[k] + a.dyy[k];
+        // The solver's homogenised stress (sigma_m I + its deviator) and the one recomputed from
+        // the pairs, each against Hooke.
+        Eigen::Matrix2d solver;
+        solver << a.sigmaM[k] + a.dxx[k], a.dxy[k], a.dxy[k], a.sigmaM[k] + a.dyy[k];
+        const Eigen::Matrix2d pairs = stressFromPairs(*sim, k);
+        for (const auto& [what, got] : {std::pair{"homogenised", solver}, std::pair{"from the pairs", pairs}}) {
+            const double miss = (got - hooke).cwiseAbs().maxCoeff();
+            QVERIFY2(miss < 1e-4 * scale, qPrintable(QString("automaton %1, %2 stress (%3, %4, %5) expected "
+                                                             "(%6, %7, %8)").arg(k).arg(what)
+                                                         .arg(got(0, 0)).arg(got(1, 1)).arg(got(0, 1))
+                                                         .arg(hooke(0, 0)).arg(hooke(1, 1)).arg(hooke(0, 1))));
+        }
         const double szz = a.sigmaM[k] - (a.dxx[k] + a.dyy[k]);
-        QVERIFY2(std::abs(sxx - (2 * m.G * exx + m.lambda * tr)) < 1e-4 * scale,
-                 qPrintable(QString("sxx %1 expected %2").arg(sxx).arg(2 * m.G * exx + m.lambda * tr)));
-        QVERIFY(std::abs(syy - (2 * m.G * eyy + m.lambda * tr)) < 1e-4 * scale);
-        QVERIFY2(std::abs(a.dxy[k] - 2 * m.G * exy) < 1e-4 * scale,
-                 qPrintable(QString("sxy %1 expected %2").arg(a.dxy[k]).arg(2 * m.G * exy)));
         QVERIFY(std::abs(szz - m.lambda * tr) < 1e-4 * scale);
         QVERIFY(std::abs(a.sigmaM[k] - m.K * tr) < 1e-4 * scale);
         ++checked;

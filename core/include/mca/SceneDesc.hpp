@@ -2,8 +2,10 @@
 //
 // A SceneDesc comes from a JSON scene file (SceneIO.hpp) or from an editor, and is handed to the
 // SceneBuilder whole. Nothing here knows about files, Qt or the solver state. Every field is
-// documented, with its unit, default and allowed range, in docs/scene-format.md; keep the two in
-// step (tst_SceneIO checks that every key the parser accepts appears in that document).
+// read, checked and written by one row of a schema table (core/src/scenes/: Materials.cpp,
+// Solver.cpp and each scene kind's file), with its range, default and help text, and documented
+// in docs/scene-format.md; keep the two in step (tst_SceneIO checks that every key the parser
+// accepts appears in that document). A struct member's default is the field's default.
 #pragma once
 
 #include <cstdint>

@@ -118,7 +118,8 @@ public:
     }
     void sample(const Simulation& sim, std::vector<double>& v) override {
         const double length = sim.automata.x.back() - sim.automata.x.front();
-        v.insert(v.end(), {ChainProbe::drivenEndStress(sim), (length0_ - length) / length0_, length});
+        v.insert(v.end(),
+                 {ChainProbe::drivenEndStress(sim), (length0_ - length) / length0_, length});
     }
     void everyStep(const Simulation& sim) override { probe_.record(sim); }
     void summarize(nlohmann::json& s, const Simulation& sim) override {
@@ -165,7 +166,7 @@ void describeChain(std::vector<SchemaField>& out) {
 
 } // namespace
 
-const SceneKind kChainKind{SceneType::Chain, "chain",  false,    read,         check,
-                           write,            build,    makeRecorder, estimate, describeChain};
+const SceneKind kChainKind{SceneType::Chain, "chain",  false,        read, check, write, build,
+                           makeRecorder,     estimate, describeChain};
 
 } // namespace mca

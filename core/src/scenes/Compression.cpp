@@ -29,8 +29,7 @@ constexpr Range kSpecimenSize{1e-6, 10.0, false, false, "m"};
 
 constexpr std::array<Field<C>, 7> kCompressionFields{{
     number<&C::width>("width", kSpecimenSize, Presence::Required, "Width of the specimen (x)."),
-    number<&C::height>("height", kSpecimenSize, Presence::Required,
-                       "Height of the specimen (y)."),
+    number<&C::height>("height", kSpecimenSize, Presence::Required, "Height of the specimen (y)."),
     material<&C::material>("material", "Material of the specimen."),
     number<&C::velocity>("velocity", {-1e4, 1e4, false, false, "m/s"}, Presence::Required,
                          "Velocity imposed on the top layer."),
@@ -96,8 +95,10 @@ void build(const SceneDesc& scene, Simulation& sim) {
             a.boundary[k] = Boundary::Fixed;
         } else if (a.y[k] > ymax - layer) {
             a.boundary[k] = Boundary::Driven;
-            if (c.loading == CompressionDesc::Loading::Normal) a.vy[k] = -c.velocity;
-            else a.vx[k] = c.velocity;
+            if (c.loading == CompressionDesc::Loading::Normal)
+                a.vy[k] = -c.velocity;
+            else
+                a.vx[k] = c.velocity;
         }
         if (a.boundary[k] != Boundary::Free) {
             a.invMassX[k] = a.invMassY[k] = a.invInertia[k] = 0.0;
@@ -164,8 +165,8 @@ std::unique_ptr<SceneRecorder> makeRecorder(const SceneDesc& scene, const Simula
 }
 
 SceneCost estimate(const SceneDesc& s) {
-    const double automata = s.compression.width * s.compression.height *
-                            latticeDensity(s.solver.automatonSize);
+    const double automata =
+        s.compression.width * s.compression.height * latticeDensity(s.solver.automatonSize);
     return {automata, 3.0 * automata};
 }
 
@@ -175,7 +176,8 @@ void describeCompression(std::vector<SchemaField>& out) {
 
 } // namespace
 
-const SceneKind kCompressionKind{SceneType::Compression, "compression", true,     read,
-                                 check, write, build, makeRecorder, estimate, describeCompression};
+const SceneKind kCompressionKind{
+    SceneType::Compression, "compression", true, read, check, write, build, makeRecorder, estimate,
+    describeCompression};
 
 } // namespace mca

@@ -19,7 +19,8 @@ namespace mca::lattice {
 
 // Disc centres of a hexagonal lattice of spacing d rotated by `degrees`, inside the rectangle
 // [x0, x0 + w] x [y0, y0 + h] with every disc wholly inside (centres at least d/2 from the sides).
-std::vector<Point> fillRectangle(double x0, double y0, double w, double h, double d, double degrees) {
+std::vector<Point> fillRectangle(double x0, double y0, double w, double h, double d,
+                                 double degrees) {
     const double phi = degrees * kPi / 180.0;
     const double a1x = d * std::cos(phi), a1y = d * std::sin(phi);
     const double a2x = d * std::cos(phi + kPi / 3), a2y = d * std::sin(phi + kPi / 3);
@@ -47,7 +48,8 @@ double fillPeriodic(std::vector<Point>& pts, double w, double h, double d, doubl
     pts.clear();
     if (std::abs(degrees) < 1e-9) {
         const int nx = std::max(2, static_cast<int>(std::floor(w / d + 1e-9)));
-        const int ny = std::max(2, static_cast<int>(std::floor((h - d) / (0.5 * kSqrt3 * d) + 1e-9)) + 1);
+        const int ny =
+            std::max(2, static_cast<int>(std::floor((h - d) / (0.5 * kSqrt3 * d) + 1e-9)) + 1);
         for (int k = 0; k < ny; ++k)
             for (int i = 0; i < nx; ++i)
                 pts.push_back({(i + 0.5 + 0.5 * (k % 2)) * d, 0.5 * d + k * 0.5 * kSqrt3 * d});
@@ -73,10 +75,12 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     const std::size_t n = first + pts.size();
     // Grow every per-automaton array, keeping what is there.
     auto grow = [n](auto& v, auto value) { v.resize(n, value); };
-    for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0,
-                    &a.y0, &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV,
-                    &a.dEpsV, &a.sigmaM, &a.viscQ, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises,
-                    &a.epsP, &a.exx, &a.eyy, &a.exy, &a.tangentK})
+    for (auto* v :
+         {&a.x,          &a.y,       &a.vx,      &a.vy,    &a.fx,       &a.fy,       &a.theta,
+          &a.omega,      &a.torque,  &a.x0,      &a.y0,    &a.mass,     &a.invMassX, &a.invMassY,
+          &a.invInertia, &a.volume0, &a.epsV,    &a.dEpsV, &a.sigmaM,   &a.viscQ,    &a.volSum,
+          &a.volOffset,  &a.dxx,     &a.dyy,     &a.dxy,   &a.vonMises, &a.epsP,     &a.exx,
+          &a.eyy,        &a.exy,     &a.tangentK})
         grow(*v, 0.0);
     grow(a.returnFactor, 1.0);
     grow(a.xi, 1.0);
@@ -205,8 +209,12 @@ void drawScatter(const SceneDesc& scene, Simulation& sim) {
         const MaterialDesc& m = scene.material(sim.materials[a.material[k]].name);
         const double w = m.scatterWidth;
         switch (m.scatter) {
-        case MaterialDesc::Scatter::None: a.xi[k] = 1.0; break;
-        case MaterialDesc::Scatter::Uniform: a.xi[k] = 1.0 - w + 2.0 * w * uniform(rng); break;
+        case MaterialDesc::Scatter::None:
+            a.xi[k] = 1.0;
+            break;
+        case MaterialDesc::Scatter::Uniform:
+            a.xi[k] = 1.0 - w + 2.0 * w * uniform(rng);
+            break;
         case MaterialDesc::Scatter::Normal: {
             // Truncated at 3 sigma (and at 0.05) by redrawing.
             std::normal_distribution<double> normal(1.0, w);
@@ -253,7 +261,8 @@ void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fractur
 
 void finishBuild(const SceneDesc& scene, Simulation& sim, bool contacts) {
     drawScatter(scene, sim);
-    composeStages(sim, contacts, scene.solver.plasticity, scene.solver.fracture && anyFracture(sim));
+    composeStages(sim, contacts, scene.solver.plasticity,
+                  scene.solver.fracture && anyFracture(sim));
 }
 
 } // namespace mca::lattice

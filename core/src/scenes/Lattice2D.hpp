@@ -26,7 +26,8 @@ struct Point {
 
 // Disc centres of a hexagonal lattice of spacing d rotated by `degrees`, inside the rectangle
 // [x0, x0 + w] x [y0, y0 + h] with every disc wholly inside (centres at least d/2 from the sides).
-std::vector<Point> fillRectangle(double x0, double y0, double w, double h, double d, double degrees);
+std::vector<Point> fillRectangle(double x0, double y0, double w, double h, double d,
+                                 double degrees);
 
 // A lattice periodic along x with period w' <= w: orientation 0 (rows along x, w' = n d) or 30
 // (columns along y, w' = 2n (sqrt3/2) d). Returns the period used.

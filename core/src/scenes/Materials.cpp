@@ -54,8 +54,7 @@ constexpr std::array<Field<M>, 9> kMaterialFields{{
     number<&M::c0>("c0", {1.0, 3e4, false, false, "m/s"}, kPreset,
                    "Bulk sound speed: the intercept of the shock adiabat D = c0 + b U; "
                    "K = rho0 c0^2."),
-    number<&M::b>("b", {0.0, 10.0, false, false, ""}, kPreset,
-                  "Slope of the D-U shock adiabat."),
+    number<&M::b>("b", {0.0, 10.0, false, false, ""}, kPreset, "Slope of the D-U shock adiabat."),
     number<&M::shearModulus>("shear_modulus", {0.0, 2e12, false, false, "Pa"}, kPreset,
                              "Shear modulus G."),
     number<&M::yieldStress>("yield_stress", {0.0, 1e12, true, false, "Pa"}, kPreset,
@@ -185,8 +184,8 @@ std::string Reader::bodyMaterial(const Json& obj, const std::string& path, Scene
     if (!s.materials.count(key)) {
         const auto preset = materialPresets().find(key);
         if (preset == materialPresets().end())
-            fail(p, p + " = " + shown(*material) +
-                        ": unknown material; allowed: " + allowedMaterials);
+            fail(p,
+                 p + " = " + shown(*material) + ": unknown material; allowed: " + allowedMaterials);
         s.materials[key] = preset->second; // name == preset == the key
     }
     return key;

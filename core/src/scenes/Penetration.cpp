@@ -67,8 +67,8 @@ constexpr std::array<Field<EdgeDesc>, 3> kEdgeFields{{
                                "Columns of the damped edge on each side."),
 }};
 
-void readPlates(const Reader& r, const Json* plates, const std::string& path,
-                PenetrationDesc& p, SceneDesc& s) {
+void readPlates(const Reader& r, const Json* plates, const std::string& path, PenetrationDesc& p,
+                SceneDesc& s) {
     const std::string what = "an array of 1 to " + std::to_string(kMaxPlates) + " plate objects";
     if (!plates) r.missing(path, what);
     if (!plates->is_array()) r.wrongType(path, *plates, what);
@@ -88,25 +88,31 @@ void readPlates(const Reader& r, const Json* plates, const std::string& path,
 
 Json writePlates(const PenetrationDesc& p) {
     Json plates = Json::array();
-    for (const PlateDesc& plate : p.plates) plates.push_back(writeObject<PlateDesc>(kPlateFields, plate));
+    for (const PlateDesc& plate : p.plates)
+        plates.push_back(writeObject<PlateDesc>(kPlateFields, plate));
     return plates;
 }
 
 using P = PenetrationDesc;
 constexpr std::array<Field<P>, 3> kPenetrationFields{{
-    {.key = "plates", .kind = Kind::Custom, .help = "The plates, stacked downwards from y = 0.",
-     .get = writePlates, .read = readPlates},
-    {.key = "rod", .kind = Kind::Object, .help = "The long rod.",
+    {.key = "plates",
+     .kind = Kind::Custom,
+     .help = "The plates, stacked downwards from y = 0.",
+     .get = writePlates,
+     .read = readPlates},
+    {.key = "rod",
+     .kind = Kind::Object,
+     .help = "The long rod.",
      .get = [](const P& p) { return writeObject<RodDesc>(kRodFields, p.rod); },
-     .read = [](const Reader& r, const Json* v, const std::string& path, P& p, SceneDesc& s) {
-         r.readObject<RodDesc>(*v, path, kRodFields, p.rod, s);
-     },
+     .read = [](const Reader& r, const Json* v, const std::string& path, P& p,
+                SceneDesc& s) { r.readObject<RodDesc>(*v, path, kRodFields, p.rod, s); },
      .requiredWhat = "an object with width, length, velocity and material"},
-    {.key = "edges", .kind = Kind::Object, .help = "The lateral edges of the plates.",
+    {.key = "edges",
+     .kind = Kind::Object,
+     .help = "The lateral edges of the plates.",
      .get = [](const P& p) { return writeObject<EdgeDesc>(kEdgeFields, p.edges); },
-     .read = [](const Reader& r, const Json* v, const std::string& path, P& p, SceneDesc& s) {
-         r.readObject<EdgeDesc>(*v, path, kEdgeFields, p.edges, s);
-     }},
+     .read = [](const Reader& r, const Json* v, const std::string& path, P& p,
+                SceneDesc& s) { r.readObject<EdgeDesc>(*v, path, kEdgeFields, p.edges, s); }},
 }};
 
 void read(const Reader& r, const Json& obj, SceneDesc& s) {
@@ -224,10 +230,10 @@ public:
             plateKe += ke_[b];
             plateEl += el_[b];
         }
-        v.insert(v.end(), {r.velocity, r.length, r.depth, r.deflection,
-                           static_cast<double>(sim.brokenPairs()),
-                           static_cast<double>(sim.contactPairs()), ke_[probe_.rodBody()],
-                           el_[probe_.rodBody()], plateKe, plateEl});
+        v.insert(v.end(),
+                 {r.velocity, r.length, r.depth, r.deflection,
+                  static_cast<double>(sim.brokenPairs()), static_cast<double>(sim.contactPairs()),
+                  ke_[probe_.rodBody()], el_[probe_.rodBody()], plateKe, plateEl});
     }
     void summarize(nlohmann::json& s, const Simulation& sim) override {
         const PenetrationMeasures m = probe_.finish(sim);
@@ -273,7 +279,8 @@ void describePenetration(std::vector<SchemaField>& out) {
 
 } // namespace
 
-const SceneKind kPenetrationKind{SceneType::Penetration, "penetration", true, read, check, write,
-                                 build, makeRecorder, estimate, describePenetration};
+const SceneKind kPenetrationKind{
+    SceneType::Penetration, "penetration", true, read, check, write, build, makeRecorder, estimate,
+    describePenetration};
 
 } // namespace mca

@@ -45,7 +45,8 @@ std::optional<SchemaField> findSceneField(SceneType type, std::string_view path)
         std::string_view seg = path.substr(start, dot - start);
         const bool index = !seg.empty() && seg.find_first_not_of("0123456789") == std::string::npos;
         const bool materialName = segment == 1 && path.starts_with("materials.");
-        pattern += std::string(segment ? "." : "") + (index || materialName ? "*" : std::string(seg));
+        pattern +=
+            std::string(segment ? "." : "") + (index || materialName ? "*" : std::string(seg));
         start = dot + 1;
     }
     for (SchemaField& f : sceneSchema(type))

@@ -106,18 +106,16 @@ void Reader::fail(const std::string& path, const std::string& message) const {
 void Reader::missing(const std::string& path, const std::string& allowed) const {
     fail(path, path + ": required field is missing (" + allowed + ")");
 }
-void Reader::wrongType(const std::string& path, const Json& v,
-                            const std::string& expected) const {
+void Reader::wrongType(const std::string& path, const Json& v, const std::string& expected) const {
     fail(path,
          path + " = " + shown(v) + ": wrong type (" + typeName(v) + "); expected " + expected);
 }
-void Reader::notAllowed(const std::string& path, const Json& v,
-                             const std::string& allowed) const {
+void Reader::notAllowed(const std::string& path, const Json& v, const std::string& allowed) const {
     fail(path, path + " = " + shown(v) + ": not allowed; allowed values: " + allowed);
 }
 
 void Reader::checkKeys(const Json& obj, const std::string& path,
-               const std::vector<std::string>& allowed) const {
+                       const std::vector<std::string>& allowed) const {
     for (const auto& item : obj.items()) {
         const std::string& key = item.key();
         if (isComment(key)) continue;
@@ -137,7 +135,7 @@ const Json* Reader::field(const Json& obj, const std::string& key) {
 
 // `note` follows the range in the message (when the range depends on another field).
 double Reader::numberValue(const Json& v, const std::string& path, std::string_view name,
-                   const Range& r, const std::string& note) const {
+                           const Range& r, const std::string& note) const {
     if (!v.is_number()) wrongType(path, v, "a number"); // booleans are not numbers
     const double x = v.get<double>();
     if (!inRange(x, r))
@@ -147,9 +145,9 @@ double Reader::numberValue(const Json& v, const std::string& path, std::string_v
 }
 
 // `hint` is appended to the "required field is missing" explanation.
-double Reader::number(const Json& obj, const std::string& path, const std::string& key, const Range& r,
-              std::optional<double> fallback, const std::string& hint,
-              const std::string& note) const {
+double Reader::number(const Json& obj, const std::string& path, const std::string& key,
+                      const Range& r, std::optional<double> fallback, const std::string& hint,
+                      const std::string& note) const {
     const Json* v = field(obj, key);
     if (!v) {
         if (!fallback) missing(join(path, key), "a number, " + rangeText(key, r) + note + hint);
@@ -159,7 +157,7 @@ double Reader::number(const Json& obj, const std::string& path, const std::strin
 }
 
 bool Reader::boolean(const Json& obj, const std::string& path, const std::string& key,
-             bool fallback) const {
+                     bool fallback) const {
     const Json* v = field(obj, key);
     if (!v) return fallback;
     if (!v->is_boolean()) wrongType(join(path, key), *v, "a boolean (true or false)");
@@ -168,16 +166,15 @@ bool Reader::boolean(const Json& obj, const std::string& path, const std::string
 
 // A 64-bit unsigned integer field (solver.seed). The generic integer() goes through a double,
 // which holds integers exactly only up to 2^53; here the JSON integer is taken as it is.
-std::uint64_t Reader::unsignedInteger(const Json& obj, const std::string& path, const std::string& key,
-                              std::uint64_t max, std::uint64_t fallback) const {
+std::uint64_t Reader::unsignedInteger(const Json& obj, const std::string& path,
+                                      const std::string& key, std::uint64_t max,
+                                      std::uint64_t fallback) const {
     const std::string p = join(path, key);
     const Json* v = field(obj, key);
     if (!v) return fallback;
     if (!v->is_number()) wrongType(p, *v, "an integer");
     const std::string allowed = "allowed 0 <= " + key + " <= " + std::to_string(max);
-    const auto outOfRange = [&] {
-        fail(p, p + " = " + shown(*v) + ": out of range; " + allowed);
-    };
+    const auto outOfRange = [&] { fail(p, p + " = " + shown(*v) + ": out of range; " + allowed); };
     if (v->is_number_unsigned()) { // nlohmann reads every non-negative integer as unsigned
         const auto u = v->get<std::uint64_t>();
         if (u > max) outOfRange();
@@ -187,15 +184,14 @@ std::uint64_t Reader::unsignedInteger(const Json& obj, const std::string& path, 
     const double x = v->get<double>();
     if (x != std::floor(x)) fail(p, p + " = " + shown(*v) + ": must be an integer; " + allowed);
     // 2^63 is a double exactly; every integral double below it converts exactly.
-    if (!(x >= 0 && x < 9223372036854775808.0) || static_cast<std::uint64_t>(x) > max)
-        outOfRange();
+    if (!(x >= 0 && x < 9223372036854775808.0) || static_cast<std::uint64_t>(x) > max) outOfRange();
     return static_cast<std::uint64_t>(x);
 }
 
 // An integer field accepts 100 and 100.0 but not 100.5. Ranges stay far below 2^53, so the
 // double holds every allowed value exactly.
-int Reader::integer(const Json& obj, const std::string& path, const std::string& key, const Range& r,
-            std::optional<int> fallback) const {
+int Reader::integer(const Json& obj, const std::string& path, const std::string& key,
+                    const Range& r, std::optional<int> fallback) const {
     const std::string p = join(path, key);
     const Json* v = field(obj, key);
     if (!v) {
@@ -212,7 +208,7 @@ int Reader::integer(const Json& obj, const std::string& path, const std::string&
 }
 
 std::string Reader::stringField(const Json& obj, const std::string& path, const std::string& key,
-                        const std::string& fallback) const {
+                                const std::string& fallback) const {
     const Json* v = field(obj, key);
     if (!v) return fallback;
     if (!v->is_string()) wrongType(join(path, key), *v, "a string");
@@ -221,8 +217,8 @@ std::string Reader::stringField(const Json& obj, const std::string& path, const 
 
 // A string that must be one of `allowed`.
 std::string Reader::choice(const Json& obj, const std::string& path, const std::string& key,
-                   const std::vector<std::string>& allowed,
-                   const std::optional<std::string>& fallback) const {
+                           const std::vector<std::string>& allowed,
+                           const std::optional<std::string>& fallback) const {
     const std::string p = join(path, key);
     const Json* v = field(obj, key);
     if (!v) {
@@ -238,7 +234,7 @@ std::string Reader::choice(const Json& obj, const std::string& path, const std::
 
 // An object field: nullptr when absent and optional (`requiredWhat` empty).
 const Json* Reader::object(const Json& obj, const std::string& path, const std::string& key,
-                   const std::string& requiredWhat) const {
+                           const std::string& requiredWhat) const {
     const Json* v = field(obj, key);
     if (!v) {
         if (!requiredWhat.empty()) missing(join(path, key), requiredWhat);

@@ -49,10 +49,8 @@ template <class E> struct EnumName {
 };
 template <class E> struct EnumNames; // specialised next to the table that uses E
 // Defines EnumNames<E> (in namespace mca::schema): MCA_ENUM_NAMES(E, {E::A, "a"}, {E::B, "b"}).
-#define MCA_ENUM_NAMES(E, ...)                                                                      \
-    template <> struct EnumNames<E> {                                                              \
-        static constexpr EnumName<E> list[] = {__VA_ARGS__};                                       \
-    }
+#define MCA_ENUM_NAMES(E, ...)                                                                     \
+    template <> struct EnumNames<E> { static constexpr EnumName<E> list[] = {__VA_ARGS__}; }
 
 template <class E> const char* nameOf(E value) {
     for (const auto& n : EnumNames<E>::list)
@@ -73,7 +71,7 @@ template <class E> E valueOf(const std::string& name) {
 // Message pieces.
 std::string formatNumber(double x); // as people write it: 100000, 0.06, 2e12, 1e-9
 std::string rangeText(std::string_view name, const Range& r); // "0 <= b <= 10"
-std::string shown(const Json& v);  // the value as JSON, cut to 60 characters
+std::string shown(const Json& v); // the value as JSON, cut to 60 characters
 const char* typeName(const Json& v);
 std::string join(const std::string& path, std::string_view key);
 std::string quotedList(const std::vector<std::string>& values);
@@ -95,7 +93,7 @@ enum class Kind {
 enum class Presence {
     Optional, // left out: keeps the value the struct holds
     Required,
-    Preset    // optional in a material that has a preset, else required (with a hint)
+    Preset // optional in a material that has a preset, else required (with a hint)
 };
 
 class Reader;
@@ -106,7 +104,7 @@ template <class T> struct Field {
     const char* help = "";
     Range range{};
     Presence presence = Presence::Optional;
-    std::uint64_t max = 0;                          // Unsigned
+    std::uint64_t max = 0;                           // Unsigned
     std::vector<std::string> (*choices)() = nullptr; // Choice
     Json (*get)(const T&) = nullptr;                 // the value as written (sceneToJson)
     void (*put)(T&, const Json&) = nullptr;          // a checked value into the struct
@@ -131,48 +129,70 @@ template <auto M> using ClassOf = typename MemberOf<M>::Class;
 template <auto M>
 constexpr Field<ClassOf<M>> number(const char* key, Range r, Presence p, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Number, .help = help, .range = r, .presence = p,
+    return {.key = key,
+            .kind = Kind::Number,
+            .help = help,
+            .range = r,
+            .presence = p,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = v.get<double>(); }};
 }
 template <auto M>
 constexpr Field<ClassOf<M>> integer(const char* key, Range r, Presence p, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Integer, .help = help, .range = r, .presence = p,
+    return {.key = key,
+            .kind = Kind::Integer,
+            .help = help,
+            .range = r,
+            .presence = p,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = static_cast<int>(v.get<double>()); }};
 }
-template <auto M> constexpr Field<ClassOf<M>> unsignedInteger(const char* key, std::uint64_t max,
-                                                    const char* help) {
+template <auto M>
+constexpr Field<ClassOf<M>> unsignedInteger(const char* key, std::uint64_t max, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Unsigned, .help = help, .max = max,
+    return {.key = key,
+            .kind = Kind::Unsigned,
+            .help = help,
+            .max = max,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = v.get<std::uint64_t>(); }};
 }
 template <auto M> constexpr Field<ClassOf<M>> boolean(const char* key, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Boolean, .help = help,
+    return {.key = key,
+            .kind = Kind::Boolean,
+            .help = help,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = v.get<bool>(); }};
 }
 template <auto M> constexpr Field<ClassOf<M>> text(const char* key, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Text, .help = help,
+    return {.key = key,
+            .kind = Kind::Text,
+            .help = help,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = v.get<std::string>(); }};
 }
 // An enumerated member, by the names of EnumNames<its type>.
-template <auto M> constexpr Field<ClassOf<M>> choice(const char* key, Presence p, const char* help) {
+template <auto M>
+constexpr Field<ClassOf<M>> choice(const char* key, Presence p, const char* help) {
     using C = ClassOf<M>;
     using E = typename MemberOf<M>::Value;
-    return {.key = key, .kind = Kind::Choice, .help = help, .presence = p,
+    return {.key = key,
+            .kind = Kind::Choice,
+            .help = help,
+            .presence = p,
             .choices = &namesOf<E>,
             .get = [](const C& t) { return Json(nameOf(t.*M)); },
             .put = [](C& t, const Json& v) { t.*M = valueOf<E>(v.get<std::string>()); }};
 }
 template <auto M> constexpr Field<ClassOf<M>> material(const char* key, const char* help) {
     using C = ClassOf<M>;
-    return {.key = key, .kind = Kind::Material, .help = help, .presence = Presence::Required,
+    return {.key = key,
+            .kind = Kind::Material,
+            .help = help,
+            .presence = Presence::Required,
             .get = [](const C& t) { return Json(t.*M); },
             .put = [](C& t, const Json& v) { t.*M = v.get<std::string>(); }};
 }
@@ -198,14 +218,13 @@ public:
     // is appended to the "required field is missing" explanation.
     double numberValue(const Json& v, const std::string& path, std::string_view name,
                        const Range& r, const std::string& note = "") const;
-    double number(const Json& obj, const std::string& path, const std::string& key,
-                  const Range& r, std::optional<double> fallback, const std::string& hint = "",
+    double number(const Json& obj, const std::string& path, const std::string& key, const Range& r,
+                  std::optional<double> fallback, const std::string& hint = "",
                   const std::string& note = "") const;
     int integer(const Json& obj, const std::string& path, const std::string& key, const Range& r,
                 std::optional<int> fallback) const;
-    std::uint64_t unsignedInteger(const Json& obj, const std::string& path,
-                                  const std::string& key, std::uint64_t max,
-                                  std::uint64_t fallback) const;
+    std::uint64_t unsignedInteger(const Json& obj, const std::string& path, const std::string& key,
+                                  std::uint64_t max, std::uint64_t fallback) const;
     bool boolean(const Json& obj, const std::string& path, const std::string& key,
                  bool fallback) const;
     std::string stringField(const Json& obj, const std::string& path, const std::string& key,
@@ -254,29 +273,33 @@ private:
         const Json now = f.get ? f.get(out) : Json();
         switch (f.kind) {
         case Kind::Number:
-            return f.put(out, number(obj, path, f.key, f.range,
-                                     required ? std::nullopt
-                                              : std::optional<double>(now.get<double>()),
-                                     hint));
+            return f.put(out,
+                         number(obj, path, f.key, f.range,
+                                required ? std::nullopt : std::optional<double>(now.get<double>()),
+                                hint));
         case Kind::Integer:
-            return f.put(out, integer(obj, path, f.key, f.range,
-                                      required ? std::nullopt
-                                               : std::optional<int>(now.get<int>())));
+            return f.put(out,
+                         integer(obj, path, f.key, f.range,
+                                 required ? std::nullopt : std::optional<int>(now.get<int>())));
         case Kind::Unsigned:
             return f.put(out, unsignedInteger(obj, path, f.key, f.max, now.get<std::uint64_t>()));
-        case Kind::Boolean: return f.put(out, boolean(obj, path, f.key, now.get<bool>()));
+        case Kind::Boolean:
+            return f.put(out, boolean(obj, path, f.key, now.get<bool>()));
         case Kind::Text:
             return f.put(out, stringField(obj, path, f.key, now.get<std::string>()));
         case Kind::Choice:
-            return f.put(out, choice(obj, path, f.key, f.choices(),
-                                     required ? std::nullopt
-                                              : std::optional<std::string>(now.get<std::string>())));
-        case Kind::Material: return f.put(out, bodyMaterial(obj, path, scene));
+            return f.put(out,
+                         choice(obj, path, f.key, f.choices(),
+                                required ? std::nullopt
+                                         : std::optional<std::string>(now.get<std::string>())));
+        case Kind::Material:
+            return f.put(out, bodyMaterial(obj, path, scene));
         case Kind::Object:
             if (const Json* v = object(obj, path, f.key, f.requiredWhat))
                 f.read(*this, v, join(path, f.key), out, scene);
             return;
-        case Kind::Custom: return f.read(*this, field(obj, f.key), join(path, f.key), out, scene);
+        case Kind::Custom:
+            return f.read(*this, field(obj, f.key), join(path, f.key), out, scene);
         }
     }
 };

@@ -45,13 +45,14 @@ constexpr std::array<Field<S>, 16> kSolverFields{{
     choice<&S::response>("response", kOptional,
                          "Pair response: linear (K eps) or the shock adiabat "
                          "(K eps / (1 + b eps)^2)."),
-    {.key = "viscosity", .kind = Kind::Object, .help = "The artificial viscosity.",
+    {.key = "viscosity",
+     .kind = Kind::Object,
+     .help = "The artificial viscosity.",
      .get = [](const S& d) { return writeObject<V>(kViscosityFields, d.viscosity); },
-     .read = [](const Reader& r, const Json* v, const std::string& path, S& d, SceneDesc& s) {
-         r.readObject<V>(*v, path, kViscosityFields, d.viscosity, s);
-     }},
-    integer<&S::timeStepUpdateInterval>("time_step_update_interval",
-                                        {1.0, 1e6, false, false, ""}, kOptional,
+     .read = [](const Reader& r, const Json* v, const std::string& path, S& d,
+                SceneDesc& s) { r.readObject<V>(*v, path, kViscosityFields, d.viscosity, s); }},
+    integer<&S::timeStepUpdateInterval>("time_step_update_interval", {1.0, 1e6, false, false, ""},
+                                        kOptional,
                                         "Steps between recomputations of the stable dt."),
     boolean<&S::manyBody>("many_body", "The volumetric (many-body) term of PHYSICS.md 2.3 (2D)."),
     boolean<&S::exactReference>("exact_reference",
@@ -65,8 +66,7 @@ constexpr std::array<Field<S>, 16> kSolverFields{{
     number<&S::hourglass>("hourglass", {0.0, 1.0, false, false, ""}, kOptional,
                           "Hourglass-control stiffness, as a fraction of K' (2D)."),
     unsignedInteger<&S::seed>("seed", kMaxSeed, "Seed of the strength-scatter generator."),
-    number<&S::cappedTangentRatio>("capped_tangent_ratio", {2.0, 1e4, false, false, ""},
-                                   kOptional,
+    number<&S::cappedTangentRatio>("capped_tangent_ratio", {2.0, 1e4, false, false, ""}, kOptional,
                                    "K'_max / K where the shock-adiabat branch is capped (2.3)."),
     number<&S::maxStepsGuard>("max_steps", {1.0, 1e12, false, false, ""}, kOptional,
                               "Scenes that would take more steps than this are refused."),
@@ -76,16 +76,18 @@ using O = OutputDesc;
 constexpr std::array<Field<O>, 2> kOutputFields{{
     number<&O::historyInterval>("history_interval", kTime, kOptional,
                                 "Time between history.csv rows; 0 writes every step."),
-    {.key = "profile_times", .kind = Kind::Custom,
+    {.key = "profile_times",
+     .kind = Kind::Custom,
      .help = "Times at which the chain's velocity profile is written.",
      .get = [](const O& o) { return Json(o.profileTimes); },
-     .read = [](const Reader& r, const Json* times, const std::string& path, O& o, SceneDesc&) {
-         if (!times) return;
-         if (!times->is_array()) r.wrongType(path, *times, "an array");
-         for (std::size_t i = 0; i < times->size(); ++i)
-             o.profileTimes.push_back(
-                 r.numberValue((*times)[i], path + "." + std::to_string(i), "t", kTime));
-     }},
+     .read =
+         [](const Reader& r, const Json* times, const std::string& path, O& o, SceneDesc&) {
+             if (!times) return;
+             if (!times->is_array()) r.wrongType(path, *times, "an array");
+             for (std::size_t i = 0; i < times->size(); ++i)
+                 o.profileTimes.push_back(
+                     r.numberValue((*times)[i], path + "." + std::to_string(i), "t", kTime));
+         }},
 }};
 
 } // namespace

@@ -8,7 +8,7 @@
 #include "ScenePanel.hpp"
 
 #include "mca/SceneIO.hpp"
-#include "mca/VolumeResponse.hpp"
+#include "mca/laws/VolumeResponse.hpp"
 
 #include <QChart>
 #include <QChartView>

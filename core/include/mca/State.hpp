@@ -48,7 +48,6 @@ struct Automata {
     std::vector<double> epsV;     // volumetric strain (Omega - Omega0)/Omega0 (seed eq 2-3)
     std::vector<double> dEpsV;    // its increment over the last step
     std::vector<double> sigmaM;   // mean stress f_EOS(epsV) + q, Pa (tension positive)
-    std::vector<double> viscQ;    // the artificial-viscosity part q of sigmaM, Pa (<= 0)
     std::vector<double> volSum;   // scratch: sum of S (q - q0) over the automaton's pairs, m^3
     std::vector<double> volOffset; // S (q - q0) of pairs that broke open, fading out, m^3
     std::vector<double> dxx, dyy, dxy; // homogenised deviatoric stress of the pairs, Pa
@@ -63,32 +62,36 @@ struct Automata {
 
     std::size_t size() const { return x.size(); }
 
+    // f(array, start) for every per-automaton array of doubles (of `a`, const or not), with the
+    // value a new automaton starts from.
+    template <class Self, class F> static void forEachDoubleArray(Self& a, F&& f) {
+        for (auto* v : {&a.x, &a.y, &a.vx, &a.vy, &a.fx, &a.fy, &a.theta, &a.omega, &a.torque, &a.x0, &a.y0,
+                        &a.mass, &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV, &a.dEpsV,
+                        &a.sigmaM, &a.volSum, &a.volOffset, &a.dxx, &a.dyy, &a.dxy, &a.vonMises, &a.epsP,
+                        &a.exx, &a.eyy, &a.exy, &a.tangentK})
+            f(*v, 0.0);
+        f(a.returnFactor, 1.0);
+        f(a.xi, 1.0);
+    }
+
     // Bytes held by the per-automaton arrays (capacity), for the memory report of mca bench.
     std::size_t bytes() const {
         std::size_t b = 0;
-        for (const auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
-                              &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
-                              &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &returnFactor, &vonMises,
-                              &epsP, &xi, &exx, &eyy, &exy, &tangentK})
-            b += v->capacity() * sizeof(double);
+        forEachDoubleArray(*this, [&b](const std::vector<double>& v, double) { b += v.capacity() * sizeof(double); });
         b += (material.capacity() + body.capacity()) * sizeof(std::uint16_t);
         b += boundary.capacity() + edge.capacity() + cappedOnce.capacity() + linked0.capacity() +
              broken.capacity();
         return b;
     }
 
+    // Every per-automaton array to n automata, keeping the first ones; new ones start at rest,
+    // free, unstrained, with the scatter multiplier and return factor 1.
     void resize(std::size_t n) {
-        for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &theta, &omega, &torque, &x0, &y0, &mass,
-                        &invMassX, &invMassY, &invInertia, &volume0, &epsV, &dEpsV, &sigmaM,
-                        &viscQ, &volSum, &volOffset, &dxx, &dyy, &dxy, &vonMises, &epsP, &exx, &eyy, &exy,
-                        &tangentK})
-            v->assign(n, 0.0);
-        returnFactor.assign(n, 1.0);
-        xi.assign(n, 1.0);
-        material.assign(n, 0);
-        body.assign(n, 0);
-        boundary.assign(n, Boundary::Free);
-        for (auto* v : {&edge, &cappedOnce, &linked0, &broken}) v->assign(n, 0);
+        forEachDoubleArray(*this, [n](std::vector<double>& v, double start) { v.resize(n, start); });
+        material.resize(n, 0);
+        body.resize(n, 0);
+        boundary.resize(n, Boundary::Free);
+        for (auto* v : {&edge, &cappedOnce, &linked0, &broken}) v->resize(n, 0);
     }
 };
 

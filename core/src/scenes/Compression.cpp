@@ -89,7 +89,11 @@ void build(const SceneDesc& scene, Simulation& sim) {
 
     Automata& a = sim.automata;
     const auto [xmin, xmax, ymin, ymax] = bounds(a);
-    const double layer = 0.55 * d; // one row at 0 degrees, the zigzag row at 30
+    // The boundary layers: automata within 0.55 d of the bottom (top) are fixed (driven), one row
+    // of a lattice at 0 degrees, and at 30 degrees the zigzag row, whose centres lie 0.5 d apart
+    // in y; 0.55 d takes those and never the next row (sqrt3/2 d away).
+    constexpr double kBoundaryLayer = 0.55; // in d
+    const double layer = kBoundaryLayer * d;
     for (std::size_t k = 0; k < a.size(); ++k) {
         if (a.y[k] < ymin + layer) {
             a.boundary[k] = Boundary::Fixed;

@@ -73,21 +73,7 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
     Automata& a = sim.automata;
     const std::size_t first = a.size();
     const std::size_t n = first + pts.size();
-    // Grow every per-automaton array, keeping what is there.
-    auto grow = [n](auto& v, auto value) { v.resize(n, value); };
-    for (auto* v :
-         {&a.x,          &a.y,       &a.vx,      &a.vy,    &a.fx,       &a.fy,       &a.theta,
-          &a.omega,      &a.torque,  &a.x0,      &a.y0,    &a.mass,     &a.invMassX, &a.invMassY,
-          &a.invInertia, &a.volume0, &a.epsV,    &a.dEpsV, &a.sigmaM,   &a.viscQ,    &a.volSum,
-          &a.volOffset,  &a.dxx,     &a.dyy,     &a.dxy,   &a.vonMises, &a.epsP,     &a.exx,
-          &a.eyy,        &a.exy,     &a.tangentK})
-        grow(*v, 0.0);
-    grow(a.returnFactor, 1.0);
-    grow(a.xi, 1.0);
-    grow(a.material, std::uint16_t{0});
-    grow(a.body, std::uint16_t{0});
-    grow(a.boundary, Boundary::Free);
-    for (auto* v : {&a.edge, &a.cappedOnce, &a.linked0, &a.broken}) grow(*v, std::uint8_t{0});
+    a.resize(n); // every per-automaton array, keeping what is there
 
     const MaterialModel& mat = sim.materials[material];
     const double volume = 0.5 * kSqrt3 * d * d; // Voronoi hexagon x 1 m
@@ -121,7 +107,8 @@ BodyRange addBody(Simulation& sim, const std::vector<Point>& pts, std::uint16_t 
         ymin = std::min(ymin, q.y);
     }
     // Cells a little larger than d, so that neighbours at exactly d are never two cells apart.
-    const double cell = 1.01 * d;
+    constexpr double kCellOverD = 1.01;
+    const double cell = kCellOverD * d;
     const std::int64_t ncx = period > 0 ? static_cast<std::int64_t>(std::floor(period / cell)) : 0;
     if (period > 0 && ncx < 3) {
         for (std::size_t c = 0; c < pts.size(); ++c)

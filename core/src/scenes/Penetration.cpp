@@ -194,7 +194,10 @@ void build(const SceneDesc& scene, Simulation& sim) {
         q = r;
         lowest = std::min(lowest, q.y);
     }
-    const double lift = std::max(rod.standoff, 0.1 * d) - (lowest - 0.5 * d);
+    // The rod's lowest automaton starts this far above the plate at the least (in d), so that a
+    // stand-off of 0 does not start with the two bodies overlapping by round-off.
+    constexpr double kMinStandoff = 0.1;
+    const double lift = std::max(rod.standoff, kMinStandoff * d) - (lowest - 0.5 * d);
     for (Point& q : pts) q.y += lift;
     const std::uint16_t rodMat = materialIndex(scene, sim, rod.material);
     const BodyRange range = addBody(sim, pts, rodMat, body, d, 0.0);

@@ -1,4 +1,4 @@
-// mca: the command-line solver (DESIGN.md "Command-line contract").
+// mca: the command-line solver (docs/architecture.md "Command-line contract").
 //
 //   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
 //           [--image FILE.png [--image-field NAME]]

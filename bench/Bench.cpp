@@ -23,7 +23,7 @@ struct Row {
     double speed, speedRef, plateau, plateauRef;
 };
 
-// The chain's analytic cases (VALIDATION.md 2-3): a fixed length L driven at u; the run ends a
+// The chain's analytic cases (docs/validation.md 2-3): a fixed length L driven at u; the run ends a
 // little after the first wave reached the fixed end, when both measures exist.
 Row runChainCase(const std::string& caseName, ResponseLaw law, double u, int n, double length,
                  double factor) {

@@ -1,5 +1,5 @@
-// Benchmark suites of `mca bench` (DESIGN.md "Benchmarks"): speed and accuracy are measured here,
-// never asserted by wall time in a test.
+// Benchmark suites of `mca bench` (docs/architecture.md "Benchmarks"): speed and accuracy are
+// measured here, never asserted by wall time in a test.
 #pragma once
 
 #include <string>

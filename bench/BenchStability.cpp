@@ -4,7 +4,7 @@
 //   1. time-step limit: the time-step factor C is swept upwards (set through Simulation::config
 //      above the scene format's C <= 1) on the chain (linear and shock adiabat) and on an elastic 2D
 //      lattice; the largest factor whose run neither stops nor lets |energy_balance_error| exceed
-//      1e-2 is printed beside the theoretical limit of PHYSICS.md 5 and the default 0.3;
+//      1e-2 is printed beside the theoretical limit of docs/formulation.md 5 and the default 0.3;
 //   2. impact velocity: the coarse penetration scene of tst_Penetration at 0.5-5 km/s;
 //   3. extreme compression: the shock-adiabat steel chain driven to 0.75 compression;
 //   4. long run: energy drift of an undamped elastic lattice carrying a smooth pulse;

@@ -1,4 +1,4 @@
-// `mca bench table1`: the seed's Table 1 (VALIDATION.md 5). The penetration scene at plate
+// `mca bench table1`: the seed's Table 1 (docs/validation.md 5). The penetration scene at plate
 // thicknesses 15-40 mm, several strength-scatter seeds each, run in parallel (one run per core, each
 // single-threaded); prints the mean and spread of dU/U0 and dl/l0 beside the seed's MCA row and the
 // 25 mm experiment, writes every run's files under --out, the table as CSV (--csv) and the rod

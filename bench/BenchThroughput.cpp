@@ -1,6 +1,6 @@
-// `mca bench throughput` (DESIGN.md "Benchmarks"): automaton-steps per second and per-stage times
-// of the shipped scenes at two resolutions, on 1 and 2 threads, and whether every thread count
-// gives the same bits (the state hash after the last step).
+// `mca bench throughput` (docs/architecture.md "Benchmarks"): automaton-steps per second and
+// per-stage times of the shipped scenes at two resolutions, on 1 and 2 threads, and whether every
+// thread count gives the same bits (the state hash after the last step).
 #include "Bench.hpp"
 
 #include "mca/SceneBuilder.hpp"

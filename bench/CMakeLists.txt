@@ -1,5 +1,6 @@
-# mca_bench: the benchmark suites of `mca bench` (DESIGN.md "Benchmarks"). Linked by `mca`, which
-# includes "Bench.hpp" from here. MCA_RESOURCE_DIR locates the shipped scenes and the LAMMPS deck.
+# mca_bench: the benchmark suites of `mca bench` (docs/architecture.md "Benchmarks"). Linked by
+# `mca`, which includes "Bench.hpp" from here. MCA_RESOURCE_DIR locates the shipped scenes and the
+# LAMMPS deck.
 add_library(mca_bench STATIC Bench.cpp BenchTable1.cpp BenchStability.cpp BenchThroughput.cpp
   BenchPeer.cpp)
 target_include_directories(mca_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-// RunImage: `mca run --image FILE.png` (DESIGN.md "Command-line contract").
+// RunImage: `mca run --image FILE.png` (docs/architecture.md "Command-line contract").
 //
 // `mca` links only mca_core, so it has no renderer: the picture is drawn by the offscreen mode of
 // the sibling executable `mca-studio` (the same render pipeline as the window), started after the

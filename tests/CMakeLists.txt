@@ -34,8 +34,8 @@ mca_add_test(tst_Golden LABEL core)
 mca_add_test(tst_Laws LABEL core)
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
-# Qt's xcb platform and GLX (DESIGN.md traps: a shown QOpenGLWidget crashes Qt 6.4 under the
-# offscreen platform, and VTK needs an X display even to render offscreen).
+# Qt's xcb platform and GLX (docs/architecture.md traps: a shown QOpenGLWidget crashes Qt 6.4 under
+# the offscreen platform, and VTK needs an X display even to render offscreen).
 if(MCA_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
   find_program(MCA_XVFB_RUN xvfb-run REQUIRED)

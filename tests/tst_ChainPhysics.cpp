@@ -1,4 +1,5 @@
-// tst_ChainPhysics: the 1D chain against its closed forms (PHYSICS.md 6.1-6.2, VALIDATION.md 2-3).
+// tst_ChainPhysics: the 1D chain against its closed forms (docs/formulation.md 6.1-6.2,
+// docs/validation.md 2-3).
 //
 // Every number checked here is measured from the simulated field by ChainProbe (arrival times along
 // the chain, the force at the driven end), never taken from the formula it is compared with.
@@ -82,7 +83,7 @@ void tst_ChainPhysics::responseLawClosedForms() {
     }
     QCOMPARE(r.stress(0.01), K * 0.01);
     QVERIFY(std::abs(r.tangent(r.epsCap + 1e-12) / (30.0 * K) - 1.0) < 1e-6);
-    QVERIFY(std::abs(m.b * r.epsCap + 0.62) < 0.01); // PHYSICS.md: b eps ~ -0.62
+    QVERIFY(std::abs(m.b * r.epsCap + 0.62) < 0.01); // docs/formulation.md: b eps ~ -0.62
     QVERIFY(std::abs(r.stress(r.epsCap - 1e-9) - r.stress(r.epsCap + 1e-9)) < 1e-6 * K);
     QVERIFY(std::abs(r.energy(r.epsCap - 1e-9) - r.energy(r.epsCap + 1e-9)) < 1e-8 * K);
     double prev = r.stress(-0.99);
@@ -100,8 +101,9 @@ void tst_ChainPhysics::linearStaircase_data() {
     QTest::newRow("u=500") << 500.0;
 }
 
-// VALIDATION.md 2: |sigma| = (2n+1) rho0 c u, every plateau within 2 %, and the stair period equal
-// to the round trip 2 (N-1) d / c within one time step for every stair, up to 0.75 compression.
+// docs/validation.md 2: |sigma| = (2n+1) rho0 c u, every plateau within 2 %, and the stair period
+// equal to the round trip 2 (N-1) d / c within one time step for every stair, up to
+// 0.75 compression.
 void tst_ChainPhysics::linearStaircase() {
     QFETCH(double, u);
     const int n = 51;
@@ -137,7 +139,7 @@ void tst_ChainPhysics::hugoniotShock_data() {
     QTest::addColumn<QString>("preset");
     QTest::addColumn<double>("density");
     QTest::addColumn<double>("u");
-    QTest::addColumn<double>("D");     // m/s, VALIDATION.md 3
+    QTest::addColumn<double>("D");     // m/s, docs/validation.md 3
     QTest::addColumn<double>("sigma"); // Pa
     const struct { const char* preset; double rho; double u, D, sigma; } rows[] = {
         {"tungsten-heavy-alloy", 18167, 10, 4042, 0.734e9},
@@ -156,8 +158,8 @@ void tst_ChainPhysics::hugoniotShock_data() {
         QTest::addRow("%s u=%g", r.preset, r.u) << r.preset << r.rho << r.u << r.D << r.sigma;
 }
 
-// VALIDATION.md 3: shock speed and first plateau within 1 % of every row, measured from the field;
-// after each reflection the stairs are shorter and higher (seed Fig 1).
+// docs/validation.md 3: shock speed and first plateau within 1 % of every row, measured from the
+// field; after each reflection the stairs are shorter and higher (seed Fig 1).
 void tst_ChainPhysics::hugoniotShock() {
     QFETCH(QString, preset);
     QFETCH(double, density);
@@ -182,8 +184,8 @@ void tst_ChainPhysics::hugoniotShock() {
     const auto levels = j.at("stair_levels").get<std::vector<double>>();
     const auto jumps = j.at("stair_jump_times").get<std::vector<double>>();
     QVERIFY2(jumps.size() >= 2, qPrintable(QString::number(jumps.size())));
-    // Stairs on the shock adiabat proper: beyond the cap (PHYSICS.md 2.3) the law is linear again
-    // and the stairs stop shortening, by construction.
+    // Stairs on the shock adiabat proper: beyond the cap (docs/formulation.md 2.3) the law is
+    // linear again and the stairs stop shortening, by construction.
     const MaterialDesc& m = s.materials.begin()->second;
     const double capStress =
         -VolumeResponse::shockAdiabat(m.bulkModulus(), m.b, s.solver.cappedTangentRatio).fCap;
@@ -203,9 +205,10 @@ void tst_ChainPhysics::hugoniotShock() {
     }
 }
 
-// PHYSICS.md 6.2: each reflection is a shock across which (sigma_a - sigma_b)(eps_a - eps_b) =
-// rho0 (v_a - v_b)^2 on the same curve. The fixed end brings the material from (u, eps1) to rest at
-// eps2; back at the piston it is set moving at u again, at eps3: the piston's second plateau.
+// docs/formulation.md 6.2: each reflection is a shock across which (sigma_a - sigma_b)(eps_a -
+// eps_b) = rho0 (v_a - v_b)^2 on the same curve. The fixed end brings the material from (u, eps1)
+// to rest at eps2; back at the piston it is set moving at u again, at eps3: the piston's second
+// plateau.
 void tst_ChainPhysics::reflectionMatchesRankineHugoniot() {
     const double u = 500.0;
     const int n = 201;
@@ -231,8 +234,8 @@ void tst_ChainPhysics::reflectionMatchesRankineHugoniot() {
              qPrintable(QString("second plateau %1 Pa, Rankine-Hugoniot %2 Pa").arg(levels[1]).arg(expected)));
 }
 
-// PHYSICS.md 6.2: with q = 0, a weak smooth pulse keeps its energy within 1e-3 over 1e4 steps
-// (velocity Verlet is symplectic: the error oscillates, it does not drift).
+// docs/formulation.md 6.2: with q = 0, a weak smooth pulse keeps its energy within 1e-3 over
+// 1e4 steps (velocity Verlet is symplectic: the error oscillates, it does not drift).
 void tst_ChainPhysics::energyConservedForWeakPulse() {
     const int n = 401;
     SceneDesc s = chainScene("steel", ResponseLaw::ShockAdiabat, 0.0, n, 0.5e-3, 1.0);
@@ -260,8 +263,8 @@ void tst_ChainPhysics::energyConservedForWeakPulse() {
     QVERIFY(std::abs(sim->energy().relativeError()) < 1e-3);
 }
 
-// PHYSICS.md 5: dt = C d / c' from the current largest K', recomputed every 10 steps, shrinking as
-// the chain stiffens and never growing by more than 5 % per update.
+// docs/formulation.md 5: dt = C d / c' from the current largest K', recomputed every 10 steps,
+// shrinking as the chain stiffens and never growing by more than 5 % per update.
 void tst_ChainPhysics::timeStepFollowsStiffening() {
     const int n = 101;
     const double d = 0.5e-3;
@@ -278,7 +281,7 @@ void tst_ChainPhysics::timeStepFollowsStiffening() {
         prev = sim->dt();
         minDt = std::min(minDt, prev);
     }
-    // Behind the shock K'/K = 2.90 (PHYSICS.md 6.2 table): c' = c0 sqrt(2.9) at least.
+    // Behind the shock K'/K = 2.90 (docs/formulation.md 6.2 table): c' = c0 sqrt(2.9) at least.
     QVERIFY(minDt < expected0 / std::sqrt(2.9) * 1.01);
 }
 
@@ -299,8 +302,8 @@ void tst_ChainPhysics::cappedBranchEnteredAndWarned() {
     QCOMPARE(runScene(mild, {}).summary.at("capped_automata").get<long long>(), 0LL);
 }
 
-// DESIGN.md: the stage list is composed from the scene; the chain has no shear, rotation,
-// plasticity, fracture or contact stage.
+// docs/architecture.md: the stage list is composed from the scene; the chain has no shear,
+// rotation, plasticity, fracture or contact stage.
 void tst_ChainPhysics::stageListHasOnlyWhatTheChainNeeds() {
     const SceneDesc s = chainScene("steel", ResponseLaw::ShockAdiabat, 100.0, 10, 1e-3, 1e-5);
     const auto sim = buildSimulation(s);

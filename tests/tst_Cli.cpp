@@ -1,5 +1,6 @@
-// tst_Cli: the command-line solver `mca` (app/mca_main.cpp) against its contract (DESIGN.md
-// "Command-line contract"), run as a separate process the way a user or a script runs it.
+// tst_Cli: the command-line solver `mca` (app/mca_main.cpp) against its contract
+// (docs/architecture.md "Command-line contract"), run as a separate process the way a user or a
+// script runs it.
 //
 // Covers: exit code 2 with the field named for every malformed scene of tests/data/bad-scenes/
 // (validate and run, no crash, no summary left behind); the files of a run and what they hold

@@ -1,7 +1,8 @@
-// tst_Lattice2D: the 2D hexagonal MCA against its identities and closed forms (PHYSICS.md 6.3-6.6,
-// VALIDATION.md 4): lattice identities, the affine patch, plane-strain Poisson ratio with and
-// without the many-body term, precursor and shear wave speeds along two lattice orientations, the
-// HEL and the two-wave structure, and a bar that breaks where the fracture criterion says.
+// tst_Lattice2D: the 2D hexagonal MCA against its identities and closed forms
+// (docs/formulation.md 6.3-6.6, docs/validation.md 4): lattice identities, the affine patch,
+// plane-strain Poisson ratio with and without the many-body term, precursor and shear wave speeds
+// along two lattice orientations, the HEL and the two-wave structure, and a bar that breaks where
+// the fracture criterion says.
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
@@ -68,7 +69,7 @@ void applyAffine(Simulation& sim, double exx, double eyy, double exy) {
 // The in-plane stress tensor of automaton k recomputed from its pairs' state, independently of the
 // solver's homogenisation: sigma = (1/Omega0) sum over its linked pairs of S q0 (sigma_side n(x)n +
 // tau_side sym(n(x)t)), with the side's full central stress sigma_m + s + hg (the lattice identity
-// of formulation.md 6.5 makes sum S q0 n(x)n = Omega0 I for an interior automaton, so the mean
+// of docs/formulation.md 6.5 makes sum S q0 n(x)n = Omega0 I for an interior automaton, so the mean
 // stress enters as sigma_m I).
 Eigen::Matrix2d stressFromPairs(const Simulation& sim, std::size_t k) {
     const auto& a = sim.automata;
@@ -154,7 +155,8 @@ void tst_Lattice2D::latticeIdentities_data() {
     QTest::newRow("17 deg (rotated lattice, constrained)") << 17.0;
 }
 
-// PHYSICS.md 6.5: for an interior automaton sum_j S q0 n(x)n = Omega0 I and sum_j S q0 = 2 Omega0.
+// docs/formulation.md 6.5: for an interior automaton sum_j S q0 n(x)n = Omega0 I and sum_j S
+// q0 = 2 Omega0.
 void tst_Lattice2D::latticeIdentities() {
     QFETCH(double, orientation);
     SceneDesc s = specimen(6e-3, 6e-3, 0.0, orientation);
@@ -195,8 +197,8 @@ void tst_Lattice2D::affinePatchIsHooke_data() {
     QTest::newRow("hydrostatic") << -1e-5 << -1e-5 << 0.0;
 }
 
-// PHYSICS.md 6.6: for an affine strain e the homogenised stress of an interior automaton is
-// sigma = 2G e + lambda tr(e) I in plane, sigma_zz = lambda tr(e), and sigma_m = K eps_v with
+// docs/formulation.md 6.6: for an affine strain e the homogenised stress of an interior automaton
+// is sigma = 2G e + lambda tr(e) I in plane, sigma_zz = lambda tr(e), and sigma_m = K eps_v with
 // eps_v = tr(e): the split, the many-body term and the stress assembly together.
 void tst_Lattice2D::affinePatchIsHooke() {
     QFETCH(double, exx);
@@ -241,9 +243,9 @@ void tst_Lattice2D::affinePatchIsHooke() {
     QVERIFY(checked > 50);
 }
 
-// PHYSICS.md 6.5: the pair springs alone (many-body term off) give plane-strain nu = 0; with the
-// term on, nu is the input nu = (3K - 2G)/(2(3K + G)) within 1 %. Measured from the stresses of a
-// uniaxial strain e_xx: sigma_yy / sigma_xx = nu / (1 - nu).
+// docs/formulation.md 6.5: the pair springs alone (many-body term off) give plane-strain nu = 0;
+// with the term on, nu is the input nu = (3K - 2G)/(2(3K + G)) within 1 %. Measured from the
+// stresses of a uniaxial strain e_xx: sigma_yy / sigma_xx = nu / (1 - nu).
 void tst_Lattice2D::poissonRatioWithAndWithoutManyBody() {
     for (const bool manyBody : {false, true}) {
         SceneDesc s = specimen(8e-3, 8e-3, 0.0, 0.0);
@@ -280,9 +282,9 @@ void tst_Lattice2D::elasticWaveSpeeds_data() {
     QTest::newRow("c_s, 30 deg") << 30.0 << true;
 }
 
-// VALIDATION.md 4: precursor speed c_L = sqrt((K + 4G/3)/rho0) and shear speed c_s = sqrt(G/rho0)
-// from arrival times (|v| reaching u/2) along a periodic strip, within 2 %, for both lattice
-// orientations.
+// docs/validation.md 4: precursor speed c_L = sqrt((K + 4G/3)/rho0) and shear speed
+// c_s = sqrt(G/rho0) from arrival times (|v| reaching u/2) along a periodic strip, within 2 %, for
+// both lattice orientations.
 void tst_Lattice2D::elasticWaveSpeeds() {
     QFETCH(double, orientation);
     QFETCH(bool, shear);
@@ -304,7 +306,7 @@ void tst_Lattice2D::elasticWaveSpeeds() {
              qPrintable(QString("measured %1 m/s, expected %2 m/s").arg(speed).arg(expected)));
 }
 
-// VALIDATION.md 4: 4340 with Y = 0.792 GPa: the precursor carries sigma_yy = HEL =
+// docs/validation.md 4: 4340 with Y = 0.792 GPa: the precursor carries sigma_yy = HEL =
 // Y (K + 4G/3)/(2G) = 1.34 GPa (within 5 %), runs at c_L, and the plastic wave behind it is slower;
 // every automaton that yielded sits on the yield surface.
 void tst_Lattice2D::helAndTwoWaves() {
@@ -358,11 +360,11 @@ void tst_Lattice2D::helAndTwoWaves() {
     QVERIFY(plasticTravel > 0.3 * cl * sim->time());
 }
 
-// PHYSICS.md 3.2 (a): a strip is pulled slowly (each wave round trip adds 1/40 of the failure
-// stress), so the stress is nearly uniform uniaxial strain when the first pair breaks. A pair at
-// angle n carries n.sigma.n with sigma_xx = lambda/(lambda + 2G) sigma_yy; the 60-degree pairs carry
-// the most, so the strip must break when sigma_yy = sigma_t / (0.75 + 0.25 lambda/(lambda + 2G)).
-// The mean sigma_yy at the first break is compared with that, within 5 %.
+// docs/formulation.md 3.2 (a): a strip is pulled slowly (each wave round trip adds 1/40 of the
+// failure stress), so the stress is nearly uniform uniaxial strain when the first pair breaks. A
+// pair at angle n carries n.sigma.n with sigma_xx = lambda/(lambda + 2G) sigma_yy; the 60-degree
+// pairs carry the most, so the strip must break when sigma_yy = sigma_t / (0.75 + 0.25
+// lambda/(lambda + 2G)). The mean sigma_yy at the first break is compared with that, within 5 %.
 void tst_Lattice2D::barBreaksAtTheCriterion() {
     const double height = 20e-3, st = 1.0e9;
     SceneDesc s = specimen(3e-3, height, 0.0, 0.0);

@@ -56,7 +56,7 @@ double meanOf(const Eigen::Matrix3d& sigma) { return sigma.trace() / 3.0; }
 // The hexagonal-lattice steel of the solver's defaults (order of magnitude is what matters).
 constexpr double kRho = 7850.0, kC0 = 4570.0, kB = 1.49, kG = 81.8e9;
 constexpr double kK = kRho * kC0 * kC0; // 1.64e11 Pa
-constexpr double kRatio = 30.0;         // PHYSICS.md 2.3: K'_max = 30 K
+constexpr double kRatio = 30.0;         // docs/formulation.md 2.3: K'_max = 30 K
 
 // The strain fit's normal equations from directions and central strains, built here.
 struct Normal {

@@ -100,8 +100,8 @@ void tst_Penetration::perforatesAndErodes() {
     QVERIFY2(std::abs(o.energyError) < 0.05, qPrintable(QString("energy balance error %1").arg(o.energyError)));
 }
 
-// PHYSICS.md 4.3: the seed is stored with the run, and the same seed gives the same result; a
-// different seed gives a different one.
+// docs/formulation.md 4.3: the seed is stored with the run, and the same seed gives the same
+// result; a different seed gives a different one.
 void tst_Penetration::sameSeedSameBits() {
     SceneDesc s = smallPenetration(true, 7);
     s.solver.endTime = 10e-6;
@@ -161,8 +161,8 @@ void tst_Penetration::scatterDistributions_data() {
     QTest::newRow("weibull 12") << int(MaterialDesc::Scatter::Weibull) << m << cv;
 }
 
-// PHYSICS.md 4.3: the plate's multipliers have mean 1 and the distribution's spread; the rod,
-// unscattered, keeps xi = 1.
+// docs/formulation.md 4.3: the plate's multipliers have mean 1 and the distribution's spread; the
+// rod, unscattered, keeps xi = 1.
 void tst_Penetration::scatterDistributions() {
     QFETCH(int, kind);
     QFETCH(double, width);
@@ -221,10 +221,10 @@ void tst_Penetration::spacedArmourAndObliquity() {
                             .arg(two.m.velocityDropRatio)));
 }
 
-// PHYSICS.md 4.2: a Lysmer-Kuhlemeyer edge absorbs what a free edge reflects. A pulse of outward
-// horizontal velocity in the middle of the plate (the rod at rest, away) runs to the lateral edges
-// at normal incidence; after it has reached them the free plate keeps its energy, the absorbing
-// one loses most of it.
+// docs/formulation.md 4.2: a Lysmer-Kuhlemeyer edge absorbs what a free edge reflects. A pulse of
+// outward horizontal velocity in the middle of the plate (the rod at rest, away) runs to the
+// lateral edges at normal incidence; after it has reached them the free plate keeps its energy, the
+// absorbing one loses most of it.
 void tst_Penetration::absorbingEdgesReflectLess() {
     auto plateEnergy = [](EdgeDesc::Kind kind, double& initial) {
         SceneDesc s = smallPenetration(false, 1);

@@ -101,6 +101,25 @@ private slots:
         checkCleanStop(s, "automaton volume at or below zero");
     }
 
+    // Two automata of the coarse penetration put at one point (a state written through the API):
+    // the pair between them has no direction, the forces at t = 0 are NaN, and the first contact
+    // search (before the kick's check) meets NaN positions. The run stops as non-finite at a
+    // position, naming an automaton, instead of building a grid from NaN bounds.
+    void nanPositionsStopCleanly() {
+        auto sim = buildSimulation(coarsePenetration());
+        auto& a = sim->automata;
+        a.x[1] = a.x[0];
+        a.y[1] = a.y[0];
+        sim->initialise();
+        for (int k = 0; k < 5 && !sim->stopped(); ++k) sim->step();
+        QVERIFY(sim->stopped());
+        QCOMPARE(static_cast<int>(sim->instability()->kind), static_cast<int>(Instability::Kind::NonFinite));
+        QVERIFY(sim->instability()->automaton >= 0);
+        QVERIFY2(sim->instability()->message().find("non-finite value") != std::string::npos &&
+                     sim->instability()->quantity == "position (m)",
+                 sim->instability()->message().c_str());
+    }
+
     // The shock-adiabat chain at 1000 m/s: stable at the default factor; at 0.9 the first cell
     // collapses at step 3 (the first dt comes from the unstrained K, and the piston drives that
     // cell up the adiabat, K'/K about 3, before the dt update; measured limit 0.5-0.7).
@@ -144,7 +163,7 @@ private slots:
         checkCleanStop(s, "unstable: ");
     }
 
-    // PHYSICS.md 5: the linear chain's limit is Courant 1.
+    // docs/formulation.md 5: the linear chain's limit is Courant 1.
     void linearChainCourantLimit() {
         const SceneDesc s = chain(100, 0.3, ResponseLaw::Linear);
         QVERIFY(stableAt(s, 0.95, 2000));

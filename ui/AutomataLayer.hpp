@@ -3,9 +3,9 @@
 // label and a scale bar.
 //
 // Discs are point sprites (vtkPointGaussianMapper with a disc splat shader and a per-automaton
-// radius array): on software OpenGL this is about 7 times cheaper than polygon glyphs (DESIGN.md).
-// The VTK arrays are made once and updated in place on every snapshot (same arrays, Modified());
-// only a change in the automaton count resizes them.
+// radius array): on software OpenGL this is about 7 times cheaper than polygon glyphs
+// (docs/architecture.md). The VTK arrays are made once and updated in place on every snapshot (same
+// arrays, Modified()); only a change in the automaton count resizes them.
 //
 // Two optional overlays, drawn as lines in world coordinates just above the discs and updated in
 // place with the discs: velocity arrows (from the centres of at most kMaxArrows automata, every

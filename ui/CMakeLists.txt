@@ -1,8 +1,8 @@
 # mca_ui: Qt widgets, the VTK view and its layers, the controllers (the only place VTK appears).
 #
-# Debian 12's VTK 9.1 (DESIGN.md "CMake facts"): its VTK::mpi target names MPI::MPI_C, so MPI's C
-# component is found first; CommonSystem must be among the components or linking fails; its Qt
-# modules (GUISupportQt, RenderingQt) are built for Qt5 and are never linked: the Qt6 bridge is
+# Debian 12's VTK 9.1 (docs/architecture.md "CMake facts"): its VTK::mpi target names MPI::MPI_C, so
+# MPI's C component is found first; CommonSystem must be among the components or linking fails; its
+# Qt modules (GUISupportQt, RenderingQt) are built for Qt5 and are never linked: the Qt6 bridge is
 # VtkView.cpp. InteractionStyle gives vtkGenericRenderWindowInteractor its default style (without it
 # VTK warns at start-up; the view moves its camera itself). GLOBAL (CMake >= 3.24) makes the imported targets visible in app/ and tests/ too.
 # VTK is linked privately and no header of this library includes a VTK header, so the
@@ -54,6 +54,6 @@ target_link_libraries(mca_ui
 vtk_module_autoinit(TARGETS mca_ui MODULES ${VTK_LIBRARIES})
 mca_set_warnings(mca_ui)
 
-# The executables that render call vtk_module_autoinit too (DESIGN.md): GLOBAL above makes VTK's
-# imported targets visible in app/ and tests/, and this variable names them there.
+# The executables that render call vtk_module_autoinit too (docs/architecture.md): GLOBAL above
+# makes VTK's imported targets visible in app/ and tests/, and this variable names them there.
 set(MCA_VTK_LIBRARIES ${VTK_LIBRARIES} PARENT_SCOPE)

@@ -1,5 +1,5 @@
 // GraphicsSetup: what must happen before QApplication exists for the VTK view to work
-// (DESIGN.md "Qt6 and VTK" and "Notes on the Qt6 bridge", step 6).
+// (docs/architecture.md "Qt6 and VTK" and "Notes on the Qt6 bridge", step 6).
 //
 // - the default QSurfaceFormat: OpenGL 3.2 core, depth 24, stencil 8, no multisampling;
 // - Qt's xcb platform uses GLX (QT_XCB_GL_INTEGRATION=xcb_glx) unless the user chose otherwise:

@@ -1,5 +1,6 @@
-// LiveBench: `mca-studio --bench-live`, the live view's cost measured (DESIGN.md "Benchmarks":
-// speed is measured here, never asserted by wall time in a test).
+// LiveBench: `mca-studio --bench-live`, the live view's cost measured
+// (docs/architecture.md "Benchmarks": speed is measured here, never asserted by wall time in a
+// test).
 //
 // Three phases of the same scene, each for a fixed wall time: the solver in its runner with a
 // reader that only takes snapshots at 30 Hz (no view), then the main window running it with the

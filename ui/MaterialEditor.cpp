@@ -230,9 +230,9 @@ void MaterialEditor::refresh() {
 QList<QPointF> MaterialEditor::linearCurve() const { return linear_->points(); }
 QList<QPointF> MaterialEditor::scatterDensity() const { return density_->points(); }
 
-// PHYSICS.md 4.3's distributions of xi, as drawn by the scene builder: uniform on [1 - w, 1 + w],
-// normal with mean 1 and standard deviation w, Weibull of modulus m = w scaled to mean 1
-// (lambda = 1 / Gamma(1 + 1/m)); none: every xi is 1 (drawn as a narrow spike).
+// docs/formulation.md 4.3's distributions of xi, as drawn by the scene builder: uniform on
+// [1 - w, 1 + w], normal with mean 1 and standard deviation w, Weibull of modulus m = w scaled to
+// mean 1 (lambda = 1 / Gamma(1 + 1/m)); none: every xi is 1 (drawn as a narrow spike).
 void MaterialEditor::updateScatterChart() {
     const QString kind = scatterDistribution();
     const double w = scatterWidth();

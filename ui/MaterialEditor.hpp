@@ -1,5 +1,6 @@
 // MaterialEditor: edits one material of the scene over the preset library, with a small plot of
-// its pressure against compression for the linear law and the shock adiabat (PHYSICS.md 2.3).
+// its pressure against compression for the linear law and the shock adiabat
+// (docs/formulation.md 2.3).
 //
 // The material shown follows the scene's material field (chain.material) unless another is picked.
 // Its values are the scene's own where the scene sets them (materials.<name>.<key>) and the

@@ -2,8 +2,8 @@
 //
 // It has its own offscreen vtkRenderWindow (SetOffScreenRendering) with its own AutomataLayer, so an
 // export at 3000x2000 never disturbs the live view and never goes through vtkWindowToImageFilter's
-// scale factor (broken on the generic window, DESIGN.md traps). Debian's VTK needs an X display
-// for this (Xvfb is enough): check haveXDisplay() first, VTK aborts without one.
+// scale factor (broken on the generic window, docs/architecture.md traps). Debian's VTK needs an X
+// display for this (Xvfb is enough): check haveXDisplay() first, VTK aborts without one.
 //
 // The picture is deep-copied out of VTK, mirrored to top-row-first, in an opaque RGB format (VTK's
 // background alpha is 0).

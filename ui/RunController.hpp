@@ -1,4 +1,4 @@
-// RunController: the GUI's side of a SolverRunner (DESIGN.md "Present").
+// RunController: the GUI's side of a SolverRunner (docs/architecture.md "Present").
 //
 // It owns the runner of the current run and a QTimer at about 30 Hz that takes the newest
 // snapshot: the GUI thread never waits for the solver and never reads its state, it only reads

@@ -1,4 +1,5 @@
-// VtkView: the Qt6 <-> VTK bridge, following the working sequence of DESIGN.md step by step.
+// VtkView: the Qt6 <-> VTK bridge, following the working sequence of docs/architecture.md step by
+// step.
 //
 // Why each step is there (the traps it avoids):
 // - VTK asks for its context through WindowMakeCurrentEvent; we answer with

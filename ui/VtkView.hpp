@@ -1,5 +1,5 @@
-// VtkView: VTK rendering inside a Qt6 QOpenGLWidget, our own bridge (DESIGN.md "Notes on the Qt6
-// bridge"; VTK's Qt adapter on Debian exists only for Qt5).
+// VtkView: VTK rendering inside a Qt6 QOpenGLWidget, our own bridge (docs/architecture.md "Notes on
+// the Qt6 bridge"; VTK's Qt adapter on Debian exists only for Qt5).
 //
 // A vtkGenericOpenGLRenderWindow renders with the widget's OpenGL context into its own
 // framebuffer; paintGL then blits that framebuffer into the widget's default framebuffer. The

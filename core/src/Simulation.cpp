@@ -1,5 +1,5 @@
-// Simulation: the state of one MCA run and its step, an ordered list of stages (formulation.md 5).
-// The stages live one per file in step/, the constitutive laws they call in mca/laws/.
+// Simulation: the state of one MCA run and its step, an ordered list of stages (docs/formulation.md
+// 5). The stages live one per file in step/, the constitutive laws they call in mca/laws/.
 #include "mca/Simulation.hpp"
 
 #include "step/Work.hpp"
@@ -16,14 +16,23 @@ Simulation::~Simulation() = default;
 std::string Instability::message() const {
     const char* what = "numerical trouble";
     switch (kind) {
-    case Kind::NonFinite: what = "non-finite value"; break;
-    case Kind::VolumeCollapse: what = "automaton volume at or below zero"; break;
-    case Kind::EnergyBlowUp: what = "energy blow-up"; break;
-    case Kind::Runaway: what = "automaton far outside the scene"; break;
+    case Kind::NonFinite:
+        what = "non-finite value";
+        break;
+    case Kind::VolumeCollapse:
+        what = "automaton volume at or below zero";
+        break;
+    case Kind::EnergyBlowUp:
+        what = "energy blow-up";
+        break;
+    case Kind::Runaway:
+        what = "automaton far outside the scene";
+        break;
     }
     char buf[320];
-    std::snprintf(buf, sizeof buf, "unstable: %s at automaton %lld, t = %.6g s (step %lld): %s = %.6g",
-                  what, static_cast<long long>(automaton), time, static_cast<long long>(step),
+    std::snprintf(buf, sizeof buf,
+                  "unstable: %s at automaton %lld, t = %.6g s (step %lld): %s = %.6g", what,
+                  static_cast<long long>(automaton), time, static_cast<long long>(step),
                   quantity.c_str(), value);
     return buf;
 }
@@ -31,7 +40,8 @@ std::string Instability::message() const {
 void Simulation::initialise() {
     driven_.clear();
     for (std::size_t k = 0; k < automata.size(); ++k)
-        if (automata.boundary[k] == Boundary::Driven) driven_.push_back(static_cast<std::int32_t>(k));
+        if (automata.boundary[k] == Boundary::Driven)
+            driven_.push_back(static_cast<std::int32_t>(k));
     if (config.oneDimensional) {
         // Forces at t = 0 from the initial positions; the rates are zero.
         for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -97,7 +107,8 @@ std::uint64_t Simulation::stateHash() const {
     for (std::size_t k = 0; k < p.size(); ++k) {
         mix((static_cast<std::uint64_t>(static_cast<std::uint32_t>(p.i[k])) << 32) |
             static_cast<std::uint32_t>(p.j[k]));
-        mix(static_cast<std::uint64_t>(p.state[k]) | (static_cast<std::uint64_t>(p.active[k]) << 8));
+        mix(static_cast<std::uint64_t>(p.state[k]) |
+            (static_cast<std::uint64_t>(p.active[k]) << 8));
     }
     for (const auto* v : {&p.r, &p.sigma, &p.tau, &p.sI, &p.sJ, &p.tauI, &p.tauJ, &p.qi, &p.qj})
         mixDoubles(*v);

@@ -76,7 +76,7 @@ bool fillField(const Simulation& sim, Field f, std::vector<float>& out) {
         copyAsFloat(a.vy, out);
         return true;
     case Field::Pressure:
-        if (twoD) { // the automaton's own mean stress (PHYSICS.md 2.3), viscosity included
+        if (twoD) { // the automaton's own mean stress (docs/formulation.md 2.3), viscosity included
             out.resize(n);
             for (std::size_t k = 0; k < n; ++k) out[k] = static_cast<float>(-a.sigmaM[k]);
             return true;

@@ -1,4 +1,5 @@
-// ChainProbe: what the 1D chain measures from its own simulated field (PHYSICS.md 6.1-6.2).
+// ChainProbe: what the 1D chain measures from its own simulated field
+// (docs/formulation.md 6.1-6.2).
 //
 // During the run it records the stress at the driven end (the cell between the piston and its
 // neighbour, positive in compression) and the arrival time of the first wave at each automaton

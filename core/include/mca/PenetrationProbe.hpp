@@ -1,5 +1,5 @@
-// PenetrationProbe: what the rod-plate scene measures (VALIDATION.md 5), with one definition each,
-// used by the history, the summary, the benchmarks and the GUI alike (docs/results.md).
+// PenetrationProbe: what the rod-plate scene measures (docs/validation.md 5), with one definition
+// each, used by the history, the summary, the benchmarks and the GUI alike (docs/results.md).
 //
 // - Rod fragment: the largest set of rod automata connected through linked pairs (union-find over
 //   the rod's linked pairs); eroded and broken-off pieces are not part of it.

@@ -1,4 +1,4 @@
-// SceneBuilder: turns a SceneDesc into a ready-to-step Simulation (DESIGN.md "Build").
+// SceneBuilder: turns a SceneDesc into a ready-to-step Simulation (docs/architecture.md "Build").
 //
 // It lays out the automata and the linked pairs of the scene's lattice, assigns materials and
 // boundary groups, and composes the stage list from what the scene needs.

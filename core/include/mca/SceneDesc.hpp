@@ -17,7 +17,7 @@ namespace mca {
 
 inline constexpr int kSchemaVersion = 1;
 
-// Pair response law (PHYSICS.md 2.3).
+// Pair response law (docs/formulation.md 2.3).
 enum class ResponseLaw {
     Linear,       // seed eq 2: mean stress = K * eps
     ShockAdiabat  // seed eqs 6-7: K eps / (1 + b eps)^2 in compression, linear in tension
@@ -34,12 +34,12 @@ struct MaterialDesc {
     double shearModulus = 81e9; // G, Pa
     double yieldStress = 1e9;   // sigma_Y0, Pa (used from the 2D plasticity stage on)
     double hardeningModulus = 0.0; // H of linear hardening sigma_Y = xi sigma_Y0 + H eps_p, Pa
-    // Fracture thresholds of PHYSICS.md 3.2 (a linked pair switches to unlinked when any is
-    // reached, each scaled by the weaker automaton's scatter multiplier); 0 switches one off.
+    // Fracture thresholds of docs/formulation.md 3.2 (a linked pair switches to unlinked when any
+    // is reached, each scaled by the weaker automaton's scatter multiplier); 0 switches one off.
     double tensileStrength = 0.0;     // sigma_t: pair central stress (tension), Pa
     double failureStrain = 0.0;       // eps_f: mean equivalent plastic strain of the pair
     double compressiveStrength = 0.0; // sigma_c of the Drucker-Prager pair criterion, Pa
-    // Strength scatter (PHYSICS.md 4.3): one multiplier xi per automaton of this material.
+    // Strength scatter (docs/formulation.md 4.3): one multiplier xi per automaton of this material.
     enum class Scatter { None, Uniform, Normal, Weibull } scatter = Scatter::None;
     double scatterWidth = 0.1; // uniform: half-width delta; normal: coefficient of variation;
                                // Weibull: modulus m (xi normalised to mean 1)
@@ -47,8 +47,8 @@ struct MaterialDesc {
     double bulkModulus() const { return density * c0 * c0; } // K = rho0 c0^2, Pa
 };
 
-// The 1D chain of PHYSICS.md 6.1: automaton 0 is driven at constant velocity towards +x, the last
-// automaton is fixed (or free). Automata are spaced by solver.automatonSize.
+// The 1D chain of docs/formulation.md 6.1: automaton 0 is driven at constant velocity towards +x,
+// the last automaton is fixed (or free). Automata are spaced by solver.automatonSize.
 struct ChainDesc {
     int automata = 100;              // N >= 2, counting the driven and the fixed end automata
     std::string material = "steel";  // a key of SceneDesc::materials
@@ -58,17 +58,18 @@ struct ChainDesc {
 };
 
 struct ViscosityDesc {
-    double quadratic = 1.5; // C_Q of PHYSICS.md 4.1 (entered squared), dimensionless
-    double linear = 0.06;   // C_L of PHYSICS.md 4.1, dimensionless
+    double quadratic = 1.5; // C_Q of docs/formulation.md 4.1 (entered squared), dimensionless
+    double linear = 0.06;   // C_L of docs/formulation.md 4.1, dimensionless
     double shear = 0.05;    // zeta_t of the pair slip dashpot (2D), dimensionless
 };
 
 // 2D bodies are rectangles filled with the hexagonal lattice of discs of diameter
 // solver.automaton_size, in plane strain with unit thickness (forces are per metre). A body's
-// `orientation` rotates its lattice: 0 puts close-packed rows along x, 30 along y (PHYSICS.md 4.2).
+// `orientation` rotates its lattice: 0 puts close-packed rows along x, 30 along y
+// (docs/formulation.md 4.2).
 
-// 2D uniaxial-strain specimen (PHYSICS.md 6.3-6.4; the seed's 2D compression): the bottom layer is
-// fixed, the top layer is driven at constant velocity (downwards for "normal", along x for
+// 2D uniaxial-strain specimen (docs/formulation.md 6.3-6.4; the seed's 2D compression): the bottom
+// layer is fixed, the top layer is driven at constant velocity (downwards for "normal", along x for
 // "shear"), the sides periodic or constrained (V_x = 0 on the side columns).
 struct CompressionDesc {
     double width = 5e-3;    // m
@@ -80,8 +81,8 @@ struct CompressionDesc {
     double orientation = 0.0; // degrees: 0 or 30 with periodic sides
 };
 
-// One plate of the target (PHYSICS.md 4.2). Plates are stacked downwards from y = 0 (the first
-// plate's top face), each `gap` below the previous one.
+// One plate of the target (docs/formulation.md 4.2). Plates are stacked downwards from y = 0 (the
+// first plate's top face), each `gap` below the previous one.
 struct PlateDesc {
     double width = 0.15;      // m
     double thickness = 0.025; // m
@@ -102,9 +103,9 @@ struct RodDesc {
     double orientation = 0.0; // degrees, relative to the rod axis
 };
 
-// Lateral plate edges (PHYSICS.md 4.2): "damped" multiplies V_x by (1 - coefficient) every step on
-// the outermost `layers` columns (the seed's 0.1); "absorbing" applies the Lysmer-Kuhlemeyer
-// viscous force; "free" does nothing.
+// Lateral plate edges (docs/formulation.md 4.2): "damped" multiplies V_x by (1 - coefficient) every
+// step on the outermost `layers` columns (the seed's 0.1); "absorbing" applies the
+// Lysmer-Kuhlemeyer viscous force; "free" does nothing.
 struct EdgeDesc {
     enum class Kind { Free, Damped, Absorbing } kind = Kind::Damped;
     double coefficient = 0.1;
@@ -119,19 +120,19 @@ struct PenetrationDesc {
 
 struct SolverDesc {
     double automatonSize = 0.5e-3;   // d, m
-    double timeStepFactor = 0.3;     // C in dt = C * (stable limit), PHYSICS.md 5
+    double timeStepFactor = 0.3;     // C in dt = C * (stable limit), docs/formulation.md 5
     double endTime = 0.0;            // s, required (> 0)
     ResponseLaw response = ResponseLaw::ShockAdiabat;
     ViscosityDesc viscosity;
     int timeStepUpdateInterval = 10; // steps between recomputations of the stable dt
-    bool manyBody = true;             // the volumetric (many-body) term of PHYSICS.md 2.3 (2D)
+    bool manyBody = true;             // the volumetric (many-body) term of docs/formulation.md 2.3 (2D)
     // 2D: r0 of each lattice pair from the built positions (Simulation::takeLatticeReference), not
     // d: the lattice starts exactly unstrained and automata no wave has reached are left out of
     // the step. Off by default: the shipped results (Table 1) were computed with r0 = d.
     bool exactReference = false;
-    bool plasticity = true;           // radial return of PHYSICS.md 3.1 (2D)
-    bool fracture = true;             // linked -> unlinked switching of PHYSICS.md 3.2 (2D)
-    double friction = 0.1;            // Coulomb mu between unlinked automata (PHYSICS.md 3.3)
+    bool plasticity = true;           // radial return of docs/formulation.md 3.1 (2D)
+    bool fracture = true;             // linked -> unlinked switching of docs/formulation.md 3.2 (2D)
+    double friction = 0.1;            // Coulomb mu between unlinked automata (docs/formulation.md 3.3)
     double contactSkin = 0.2;         // cell-list skin, in automaton diameters
     double hourglass = 0.1;           // hourglass-control stiffness, as a fraction of K' (2D)
     std::uint64_t seed = 1;           // seed of the strength-scatter generator (stored with the run)

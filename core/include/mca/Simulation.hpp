@@ -1,12 +1,14 @@
 // Simulation: one MCA run's state and its time step, as an ordered list of named stages.
 //
-// step() reads top to bottom as PHYSICS.md section 5: half-kick and drift, pair kinematics, pair
-// response, forces, half-kick and boundary conditions. The stage list is composed by the
-// SceneBuilder from what the scene needs: a stage a scene does not use is not in the list (the 1D
-// chain has no shear, rotation, plasticity, fracture or contact stage). Each stage is timed.
+// step() reads top to bottom as docs/formulation.md section 5: half-kick and drift, pair
+// kinematics, pair response, forces, half-kick and boundary conditions. The stage list is composed
+// by the SceneBuilder from what the scene needs: a stage a scene does not use is not in the list
+// (the 1D chain has no shear, rotation, plasticity, fracture or contact stage). Each stage is
+// timed.
 //
-// The stable time step (PHYSICS.md 5) is recomputed every `dtUpdateInterval` steps from the current
-// largest tangent modulus K'; it shrinks at once and never grows by more than 5 % per update.
+// The stable time step (docs/formulation.md 5) is recomputed every `dtUpdateInterval` steps from
+// the current largest tangent modulus K'; it shrinks at once and never grows by more than 5 % per
+// update.
 //
 // Numerical trouble (a non-finite velocity, an automaton volume at or below zero, an energy
 // blow-up) stops the run: step() then does nothing and instability() says where, when and what.
@@ -28,30 +30,35 @@ namespace mca {
 
 struct MaterialModel {
     std::string name;
-    double density = 0.0;  // rho0, kg/m^3
-    double c0 = 0.0;       // bulk sound speed, m/s
+    double density = 0.0; // rho0, kg/m^3
+    double c0 = 0.0;      // bulk sound speed, m/s
     double shearModulus = 0.0;
     double yieldStress = 0.0;      // sigma_Y0, Pa
     double hardeningModulus = 0.0; // H, Pa
-    double tensileStrength = 0.0;  // fracture thresholds (PHYSICS.md 3.2); 0 = criterion off
+    double tensileStrength =
+        0.0; // fracture thresholds (docs/formulation.md 3.2); 0 = criterion off
     double failureStrain = 0.0;
     double compressiveStrength = 0.0;
     VolumeResponse response;
     double shearSpeed() const { return std::sqrt(shearModulus / density); } // c_s, m/s
     // The normal stress of a contact at the strain eps = h/r0 of its own overlap: this material's
-    // stress in uniaxial strain, f(eps) + 4G eps/3, compression only (PHYSICS.md 3.3 [CHOICE],
-    // docs/physics-notes.md); and its energy density W(eps) + 2G eps^2/3 (J/m^3), whose
+    // stress in uniaxial strain, f(eps) + 4G eps/3, compression only (docs/formulation.md 3.3
+    // [CHOICE], docs/physics-notes.md); and its energy density W(eps) + 2G eps^2/3 (J/m^3), whose
     // derivative it is.
-    double contactStress(double eps) const { return laws::uniaxialContactStress(response, shearModulus, eps); }
-    double contactEnergy(double eps) const { return laws::uniaxialContactEnergy(response, shearModulus, eps); }
+    double contactStress(double eps) const {
+        return laws::uniaxialContactStress(response, shearModulus, eps);
+    }
+    double contactEnergy(double eps) const {
+        return laws::uniaxialContactEnergy(response, shearModulus, eps);
+    }
 };
 
 struct Instability {
     enum class Kind { NonFinite, VolumeCollapse, EnergyBlowUp, Runaway } kind;
     std::int64_t automaton = -1; // index of the automaton where it was found
     std::int64_t step = 0;
-    double time = 0.0;           // s
-    std::string quantity;        // e.g. "velocity", "volumetric strain", "total energy"
+    double time = 0.0;    // s
+    std::string quantity; // e.g. "velocity", "volumetric strain", "total energy"
     double value = 0.0;
     std::string message() const;
 };
@@ -67,15 +74,15 @@ inline double sideEnergyDensity(double s, double tau, double shearModulus) {
 inline constexpr double kMaxSpeed = 1e6;
 
 struct EnergyBalance {
-    double kinetic = 0.0;        // J (per unit thickness where 2D)
-    double elastic = 0.0;        // J, stored in pair cells
-    double viscous = 0.0;        // J dissipated by the artificial viscosity so far
-    double plastic = 0.0;        // J dissipated by plasticity so far (2D)
-    double fracture = 0.0;       // J released by pairs switching to unlinked (2D)
-    double friction = 0.0;       // J done by the tangential (Coulomb) force of contacts (2D)
-    double damping = 0.0;        // J removed at damped or absorbing edges (2D)
-    double boundaryWork = 0.0;   // J done on the system by prescribed-velocity automata so far
-    double initial = 0.0;        // J, kinetic + elastic at t = 0
+    double kinetic = 0.0;      // J (per unit thickness where 2D)
+    double elastic = 0.0;      // J, stored in pair cells
+    double viscous = 0.0;      // J dissipated by the artificial viscosity so far
+    double plastic = 0.0;      // J dissipated by plasticity so far (2D)
+    double fracture = 0.0;     // J released by pairs switching to unlinked (2D)
+    double friction = 0.0;     // J done by the tangential (Coulomb) force of contacts (2D)
+    double damping = 0.0;      // J removed at damped or absorbing edges (2D)
+    double boundaryWork = 0.0; // J done on the system by prescribed-velocity automata so far
+    double initial = 0.0;      // J, kinetic + elastic at t = 0
     double mechanical() const { return kinetic + elastic; }
     double dissipated() const { return viscous + plastic + fracture + friction + damping; }
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
@@ -92,23 +99,23 @@ public:
     };
 
     struct Config {
-        double referenceSize = 0.5e-3;  // d0, m
+        double referenceSize = 0.5e-3; // d0, m
         double timeStepFactor = 0.3;
         int dtUpdateInterval = 10;
         ViscosityDesc viscosity;
         double energyBlowUpFactor = 2.0; // stop when E_mech > factor * (E0 + W_b) + slack
-        bool oneDimensional = true;      // the chain's 1D mode (PHYSICS.md 6.1)
-        bool manyBody = true;            // 2D: the volumetric term of PHYSICS.md 2.3
+        bool oneDimensional = true;      // the chain's 1D mode (docs/formulation.md 6.1)
+        bool manyBody = true;            // 2D: the volumetric term of docs/formulation.md 2.3
         double periodicWidth = 0.0;      // 2D: period along x, m (0: not periodic)
         double friction = 0.1;           // Coulomb mu of unlinked pairs
         double contactSkin = 0.2;        // cell-list skin, in d0
         double edgeDamping = 0.1;        // kappa of damped edges, per step
-        // Fraction of the lagged side mismatch R fed back into the split of PHYSICS.md 2.2
+        // Fraction of the lagged side mismatch R fed back into the split of docs/formulation.md 2.2
         // (1 = the full closed form; see docs/physics-notes.md for why the default is 0).
         double splitRelaxation = 0.0;
-        double hourglass = 0.0;          // hourglass-control stiffness / K' (docs/physics-notes.md)
-        bool plasticity = false;         // 2D: the radial return (PHYSICS.md 3.1)
-        bool fracture = false;           // 2D: the fracture criteria (PHYSICS.md 3.2)
+        double hourglass = 0.0;  // hourglass-control stiffness / K' (docs/physics-notes.md)
+        bool plasticity = false; // 2D: the radial return (docs/formulation.md 3.1)
+        bool fracture = false;   // 2D: the fracture criteria (docs/formulation.md 3.2)
         // 2D: search contacts among every automaton, not only those with a free side (surface or
         // broken pair); the same result, for the test that proves the skip changes nothing.
         bool fullContactSearch = false;
@@ -138,20 +145,22 @@ public:
     void stagePairResponse1D();
     void stagePairForces1D();
     void stageHalfKickBoundaries();
-    // 2D stages (PHYSICS.md 5, in order), one file each in core/src/step/. Each is one pass over
-    // the pairs or over the automata: a pair pass writes only its pair's data, an automaton pass
-    // gathers its pairs' results in pair order, so that any number of threads gives the same bits.
+    // 2D stages (docs/formulation.md 5, in order), one file each in core/src/step/. Each is one
+    // pass over the pairs or over the automata: a pair pass writes only its pair's data, an
+    // automaton pass gathers its pairs' results in pair order, so that any number of threads gives
+    // the same bits.
     void stageHalfKickDrift2D();
     void stageContactSearch();
     void stagePairKinematics2D();
-    void stageAutomatonVolume();   // eps_v, sigma_m, K' (and the hourglass fit)
-    void stagePairTrialStress();   // trial s and tau (and the hourglass side forces)
-    void stageAutomatonStress();   // homogenised deviator and the radial return
-    void stagePairForces2D();      // return scaling, fracture, the pair forces
+    void stageAutomatonVolume(); // eps_v, sigma_m, K' (and the hourglass fit)
+    void stagePairTrialStress(); // trial s and tau (and the hourglass side forces)
+    void stageAutomatonStress(); // homogenised deviator and the radial return
+    void stagePairForces2D();    // return scaling, fracture, the pair forces
     void stageHalfKickBoundaries2D();
 
     // Homogenised deviatoric stress (dxx, dyy, dxy) and von Mises stress of every automaton from
-    // the current pair forces (PHYSICS.md 3.1 step 1-3); the plasticity stage does this itself.
+    // the current pair forces (docs/formulation.md 3.1 step 1-3); the plasticity stage does this
+    // itself.
     void homogeniseStress();
     // Whether the step needs the homogenised deviator: the radial return, or the Drucker-Prager
     // fracture criterion (which reads the von Mises stress).
@@ -164,13 +173,13 @@ public:
     // Number of contact (non-lattice) pairs currently in the pair list.
     std::size_t contactPairs() const { return pairs.size() - latticePairs_; }
     void setLatticePairCount(std::size_t n) { latticePairs_ = n; }
-    // Takes each lattice pair's reference length from the built positions, r0 = |R_j - R_i| computed
-    // exactly as the step computes it, with q0 = r0/2 on each side (periodic centres first put inside
-    // the period): the lattice then starts exactly unstrained, not with strains of round-off size
-    // against r0 = d, and an automaton no wave has reached feels exactly zero force, so that the
-    // quiet skip (Config::skipQuiet) can leave it out. Call initialise() after it. The builders call
-    // it for solver.exact_reference (off by default: it changes the bits of every run, and Table 1
-    // was computed without it).
+    // Takes each lattice pair's reference length from the built positions, r0 = |R_j - R_i|
+    // computed exactly as the step computes it, with q0 = r0/2 on each side (periodic centres first
+    // put inside the period): the lattice then starts exactly unstrained, not with strains of
+    // round-off size against r0 = d, and an automaton no wave has reached feels exactly zero force,
+    // so that the quiet skip (Config::skipQuiet) can leave it out. Call initialise() after it. The
+    // builders call it for solver.exact_reference (off by default: it changes the bits of every
+    // run, and Table 1 was computed without it).
     void takeLatticeReference();
 
     // Called once after the state is built: forces at t = 0, first dt, initial energy.
@@ -207,21 +216,22 @@ private:
     // Time stepping (step/TimeStep.cpp).
     void updateTimeStep();
     void updateTimeStep2D();
-    void checkEnergy();
-    void endStep(bool finite); // the bookkeeping every step ends with, and the runaway check
+    void endStep(bool finite); // the bookkeeping every step ends with; non-finite, blow-up
     void stop(Instability::Kind kind, std::int64_t automaton, std::string quantity, double value,
               double at);
     // Marks automaton id as having entered the capped branch; the first one makes the warning.
     void noteCapped(std::size_t id, double eps, double kMax);
 
     // Energy bookkeeping (step/Energy.cpp).
+    void checkEnergy(); // the blow-up check of the total energy, every dtUpdateInterval steps
     double drivenPower() const;       // power done on the system by the driven automata, W
     double verletKineticTerm() const; // dt^2/8 sum F^2/m (+ torques), J: see energy()
     // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
     double hourglassSideEnergy(std::size_t k) const;
     double hourglassEnergy() const; // over the linked pairs, J
     double contactEnergy() const;   // over the contacts, J
-    double contactHalfEnergy(std::size_t k, std::int32_t id) const; // side id's half of contact k, J
+    double contactHalfEnergy(std::size_t k,
+                             std::int32_t id) const; // side id's half of contact k, J
 
     // 2D set-up (step/Initialise2D.cpp, step/Incidence.cpp).
     void initialise2D();
@@ -231,14 +241,14 @@ private:
     void buildContactIncidence(); // the contact lists alone, after a contact search
 
     // Parts of the 2D stages (their files in step/).
-    void rebuildContacts();                   // ContactSearch.cpp: the list from the found contacts
-    bool contactGridTooLarge(double spanCells); // ContactSearch.cpp: stops a runaway
+    void rebuildContacts(); // ContactSearch.cpp: the list from the found contacts
+    bool contactGridUnusable(double spanCells); // ContactSearch.cpp: stops a runaway or a NaN
     double returnDissipation(std::size_t k, double M) const; // AutomatonStress.cpp
     void noteBrokenPairs(std::size_t block); // PairForces2D.cpp: the automaton side of broken pairs
 
     // Quiet automata (Config::skipQuiet; step/QuietSkip.cpp).
     bool atReference(std::size_t id) const; // automaton id and its pairs exactly as built
-    void noteDisturbed(bool all); // after the kick: blocks computed this step (all: every block)
+    void noteDisturbed(bool all);   // after the kick: blocks computed this step (all: every block)
     void disturbBlocksOfContacts(); // after a contact search: both ends of every contact
 
     double time_ = 0.0;

@@ -1,4 +1,5 @@
-// Snapshot: what a viewer sees of a run at one moment (DESIGN.md "Publish" and "Present").
+// Snapshot: what a viewer sees of a run at one moment (docs/architecture.md "Publish" and
+// "Present").
 //
 // A Snapshot is a plain, self-contained copy made by the solver thread: counters and status,
 // the automata's positions and radii, the per-automaton scalar fields selected by a FieldMask, and

@@ -1,4 +1,5 @@
-// SolverRunner: runs one scene on its own thread and publishes Snapshots (DESIGN.md "Publish").
+// SolverRunner: runs one scene on its own thread and publishes Snapshots
+// (docs/architecture.md "Publish").
 //
 // The runner builds the Simulation and steps it on a std::jthread; that thread alone touches the
 // solver state. Other threads talk to it in two ways only:

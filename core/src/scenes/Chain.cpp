@@ -1,5 +1,5 @@
-// Chain: the 1D chain of PHYSICS.md 6.1 as a scene kind: its section of the scene file, its
-// builder (1D mode: S = A, Omega0 = A d, no shear), its history columns, summary and velocity
+// Chain: the 1D chain of docs/formulation.md 6.1 as a scene kind: its section of the scene file,
+// its builder (1D mode: S = A, Omega0 = A d, no shear), its history columns, summary and velocity
 // profiles (ChainProbe measures the staircase and the wave speed).
 #include "SceneKinds.hpp"
 

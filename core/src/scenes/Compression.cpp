@@ -1,6 +1,6 @@
-// Compression: the 2D uniaxial-strain specimen (PHYSICS.md 6.3-6.4; the seed's 2D compression) as a
-// scene kind: its section, its builder (bottom layer fixed, top layer driven, sides periodic or
-// constrained), the stress on the driven layer and the deformation.
+// Compression: the 2D uniaxial-strain specimen (docs/formulation.md 6.3-6.4; the seed's 2D
+// compression) as a scene kind: its section, its builder (bottom layer fixed, top layer driven,
+// sides periodic or constrained), the stress on the driven layer and the deformation.
 #include "Lattice2D.hpp"
 #include "SceneKinds.hpp"
 

@@ -1,10 +1,10 @@
-// Lattice2D: what the 2D scenes build on the hexagonal lattice (PHYSICS.md 1.1, 4.2-4.3): bodies
-// filled with discs, their linked pairs, materials, strength scatter and the 2D stage list. The
-// scenes themselves are Compression.cpp and Penetration.cpp.
+// Lattice2D: what the 2D scenes build on the hexagonal lattice (docs/formulation.md 1.1, 4.2-4.3):
+// bodies filled with discs, their linked pairs, materials, strength scatter and the 2D stage list.
+// The scenes themselves are Compression.cpp and Penetration.cpp.
 //
-// Geometry (PHYSICS.md 1.1): discs of diameter d, unit thickness b = 1 m, Omega0 = (sqrt3/2) d^2,
-// m = rho0 Omega0, J = m d^2/8, linked pairs between lattice neighbours with r0 = d,
-// S = d/sqrt3 and q0 = d/2 on both sides. No pairs cross between bodies.
+// Geometry (docs/formulation.md 1.1): discs of diameter d, unit thickness b = 1 m,
+// Omega0 = (sqrt3/2) d^2, m = rho0 Omega0, J = m d^2/8, linked pairs between lattice neighbours
+// with r0 = d, S = d/sqrt3 and q0 = d/2 on both sides. No pairs cross between bodies.
 #include "Lattice2D.hpp"
 
 #include "mca/SceneBuilder.hpp"
@@ -186,8 +186,8 @@ void setConfig(const SceneDesc& scene, Simulation& sim) {
 
 namespace {
 
-// PHYSICS.md 4.3: one multiplier per automaton of a scattered material, drawn in automaton order
-// from one seeded generator (the same seed gives the same multipliers).
+// docs/formulation.md 4.3: one multiplier per automaton of a scattered material, drawn in automaton
+// order from one seeded generator (the same seed gives the same multipliers).
 void drawScatter(const SceneDesc& scene, Simulation& sim) {
     std::mt19937_64 rng(scene.solver.seed);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -227,7 +227,8 @@ bool anyFracture(const Simulation& sim) {
     return false;
 }
 
-// The 2D stage list (PHYSICS.md 5), with the optional stages only where the scene needs them.
+// The 2D stage list (docs/formulation.md 5), with the optional stages only where the scene needs
+// them.
 void composeStages(Simulation& sim, bool contacts, bool plasticity, bool fracture) {
     sim.config.plasticity = plasticity;
     sim.config.fracture = fracture;

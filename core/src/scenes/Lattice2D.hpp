@@ -56,9 +56,9 @@ std::uint16_t materialIndex(const SceneDesc& scene, Simulation& sim, const std::
 // The solver settings of every 2D scene.
 void setConfig(const SceneDesc& scene, Simulation& sim);
 
-// The end of every 2D build: the strength scatter (PHYSICS.md 4.3), then the 2D stage list
-// (PHYSICS.md 5) with the contact search when `contacts`, plasticity and fracture where the scene
-// asks for them (fracture only when a material has a threshold).
+// The end of every 2D build: the strength scatter (docs/formulation.md 4.3), then the 2D stage list
+// (docs/formulation.md 5) with the contact search when `contacts`, plasticity and fracture where
+// the scene asks for them (fracture only when a material has a threshold).
 void finishBuild(const SceneDesc& scene, Simulation& sim, bool contacts);
 
 } // namespace mca::lattice

@@ -1,5 +1,6 @@
-// Penetration: the long rod striking plates (PHYSICS.md 4.2; the seed's Table 1) as a scene kind:
-// its section (plates, rod, plate edges), its builder, and what it measures (PenetrationProbe).
+// Penetration: the long rod striking plates (docs/formulation.md 4.2; the seed's Table 1) as a
+// scene kind: its section (plates, rod, plate edges), its builder, and what it measures
+// (PenetrationProbe).
 #include "Lattice2D.hpp"
 #include "SceneKinds.hpp"
 

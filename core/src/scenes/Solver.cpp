@@ -29,8 +29,8 @@ constexpr std::uint64_t kMaxSeed = 9223372036854775807u; // 2^63 - 1
 
 constexpr std::array<Field<V>, 3> kViscosityFields{{
     number<&V::quadratic>("quadratic", kViscosity, kOptional,
-                          "C_Q of PHYSICS.md 4.1 (entered squared)."),
-    number<&V::linear>("linear", kViscosity, kOptional, "C_L of PHYSICS.md 4.1."),
+                          "C_Q of docs/formulation.md 4.1 (entered squared)."),
+    number<&V::linear>("linear", kViscosity, kOptional, "C_L of docs/formulation.md 4.1."),
     number<&V::shear>("shear", kViscosity, kOptional, "zeta_t of the pair slip dashpot (2D)."),
 }};
 
@@ -39,7 +39,7 @@ constexpr std::array<Field<S>, 16> kSolverFields{{
                               "Automaton size d: the chain's spacing, the 2D lattice's disc "
                               "diameter."),
     number<&S::timeStepFactor>("time_step_factor", {0.0, 1.0, true, false, ""}, kOptional,
-                               "C in dt = C * (stable limit), PHYSICS.md 5."),
+                               "C in dt = C * (stable limit), docs/formulation.md 5."),
     number<&S::endTime>("end_time", {0.0, 1e3, true, false, "s"}, Presence::Required,
                         "Simulated time at which the run stops."),
     choice<&S::response>("response", kOptional,
@@ -54,13 +54,13 @@ constexpr std::array<Field<S>, 16> kSolverFields{{
     integer<&S::timeStepUpdateInterval>("time_step_update_interval", {1.0, 1e6, false, false, ""},
                                         kOptional,
                                         "Steps between recomputations of the stable dt."),
-    boolean<&S::manyBody>("many_body", "The volumetric (many-body) term of PHYSICS.md 2.3 (2D)."),
+    boolean<&S::manyBody>("many_body", "The volumetric (many-body) term of docs/formulation.md 2.3 (2D)."),
     boolean<&S::exactReference>("exact_reference",
                                 "2D: r0 of each lattice pair from the built positions, not d."),
     boolean<&S::plasticity>("plasticity", "Radial-return plasticity."),
     boolean<&S::fracture>("fracture", "Pairs may become unlinked."),
     number<&S::friction>("friction", {0.0, 2.0, false, false, ""}, kOptional,
-                         "Coulomb mu between unlinked automata (PHYSICS.md 3.3)."),
+                         "Coulomb mu between unlinked automata (docs/formulation.md 3.3)."),
     number<&S::contactSkin>("contact_skin", {0.01, 2.0, false, false, ""}, kOptional,
                             "Cell-list skin, in automaton diameters."),
     number<&S::hourglass>("hourglass", {0.0, 1.0, false, false, ""}, kOptional,

@@ -1,8 +1,8 @@
-// Steps 6-7 of the 2D step (formulation.md 3.1 steps 1-5): per automaton the homogenised deviator
-// of its linked pairs, and the radial return (laws/RadialReturn.hpp): if sigma_int > sigma_Y, the
-// return factor M = sigma_Y / sigma_int by which every side of its linked pairs is scaled in the
-// force stage (the homogenisation is linear, so sigma_bar lands exactly on the yield surface;
-// sigma_m is not scaled), and Delta eps_p = (sigma_int - sigma_Y)/(3G + H).
+// Steps 6-7 of the 2D step (docs/formulation.md 3.1 steps 1-5): per automaton the homogenised
+// deviator of its linked pairs, and the radial return (laws/RadialReturn.hpp): if sigma_int >
+// sigma_Y, the return factor M = sigma_Y / sigma_int by which every side of its linked pairs is
+// scaled in the force stage (the homogenisation is linear, so sigma_bar lands exactly on the yield
+// surface; sigma_m is not scaled), and Delta eps_p = (sigma_int - sigma_Y)/(3G + H).
 #include "step/Work.hpp"
 
 #include "mca/laws/RadialReturn.hpp"
@@ -11,11 +11,11 @@ namespace mca {
 
 namespace {
 
-// The homogenised deviator of automaton k from its linked pairs' parts (formulation.md 3.1 steps
-// 1-3), D = (1/Omega0) sum S q0 (s n(x)n + tau sym(n(x)t)): for an interior automaton this equals
-// sigma_bar - sigma_m I exactly (the lattice identity of formulation.md 6.5), and at a free
-// surface, where fewer pairs leave sum S q0 n(x)n != Omega0 I, it avoids counting the pressure as
-// shear [CHOICE]. Plane strain: s_zz = -(s_xx + s_yy). Sets dxx, dyy, dxy and vonMises.
+// The homogenised deviator of automaton k from its linked pairs' parts (docs/formulation.md 3.1
+// steps 1-3), D = (1/Omega0) sum S q0 (s n(x)n + tau sym(n(x)t)): for an interior automaton this
+// equals sigma_bar - sigma_m I exactly (the lattice identity of docs/formulation.md 6.5), and at a
+// free surface, where fewer pairs leave sum S q0 n(x)n != Omega0 I, it avoids counting the pressure
+// as shear [CHOICE]. Plane strain: s_zz = -(s_xx + s_yy). Sets dxx, dyy, dxy and vonMises.
 void homogeniseOne(const Pairs& p, Automata& a, const step::Incidence& inc, std::size_t k) {
     double dxx = 0.0, dyy = 0.0, dxy = 0.0;
     // w: the side's S q0 / Omega0 (computed where the incidence lists are built).
@@ -60,26 +60,27 @@ void Simulation::stageAutomatonStress() {
     auto& a = automata;
     const bool plastic = config.plasticity;
     const step::Incidence inc = work_->lists();
-    const std::size_t nb =
-        step::forBlocks(work_->plastic, a.size(), [&](step::ReturnSums& s, std::size_t begin, std::size_t end) {
-        if (work_->quiet.skipsAutomata(begin)) return;
-        for (std::size_t k = begin; k < end; ++k) {
-            homogeniseOne(pairs, a, inc, k);
-            if (!plastic) continue;
-            const MaterialModel& m = materials[a.material[k]];
-            const double yield = laws::yieldStress(a.xi[k], m.yieldStress, m.hardeningModulus, a.epsP[k]);
-            const laws::ReturnResult r = laws::radialReturn(a.vonMises[k], yield, m.shearModulus,
-                                                            m.hardeningModulus);
-            a.returnFactor[k] = r.factor;
-            if (!r.yielded) continue;
-            s.plasticWork += returnDissipation(k, r.factor);
-            a.epsP[k] += r.dEpsP;
-            a.vonMises[k] = yield;
-            a.dxx[k] *= r.factor;
-            a.dyy[k] *= r.factor;
-            a.dxy[k] *= r.factor;
-        }
-    });
+    const std::size_t nb = step::forBlocks(
+        work_->plastic, a.size(), [&](step::ReturnSums& s, std::size_t begin, std::size_t end) {
+            if (work_->quiet.skipsAutomata(begin)) return;
+            for (std::size_t k = begin; k < end; ++k) {
+                homogeniseOne(pairs, a, inc, k);
+                if (!plastic) continue;
+                const MaterialModel& m = materials[a.material[k]];
+                const double yield =
+                    laws::yieldStress(a.xi[k], m.yieldStress, m.hardeningModulus, a.epsP[k]);
+                const laws::ReturnResult r =
+                    laws::radialReturn(a.vonMises[k], yield, m.shearModulus, m.hardeningModulus);
+                a.returnFactor[k] = r.factor;
+                if (!r.yielded) continue;
+                s.plasticWork += returnDissipation(k, r.factor);
+                a.epsP[k] += r.dEpsP;
+                a.vonMises[k] = yield;
+                a.dxx[k] *= r.factor;
+                a.dyy[k] *= r.factor;
+                a.dxy[k] *= r.factor;
+            }
+        });
     for (std::size_t b = 0; b < nb; ++b) ledger_.plastic += work_->plastic[b].plasticWork;
 }
 
@@ -103,7 +104,8 @@ double Simulation::returnDissipation(std::size_t k, double M) const {
     double side = 0.0, path = 0.0;
     work_->lists().forEach(k, [&](std::size_t q, bool sideJ) {
         if (!p.active[q] || p.state[q] != PairState::Linked) return;
-        const double S = p.area[q], q0 = sideJ ? p.q0j[q] : p.q0i[q], arm = sideJ ? p.qj[q] : p.qi[q];
+        const double S = p.area[q], q0 = sideJ ? p.q0j[q] : p.q0i[q],
+                     arm = sideJ ? p.qj[q] : p.qi[q];
         const double sT = sideJ ? p.sJ[q] : p.sI[q], tT = sideJ ? p.tauJ[q] : p.tauI[q];
         const double ds = 2.0 * G * ((sideJ ? p.dEpsJ[q] : p.dEpsI[q]) - vol * dEpsV);
         const double dGam = sideJ ? p.dGamJ[q] : p.dGamI[q];

@@ -1,10 +1,10 @@
-// Step 5 of the 2D step (formulation.md 2.3, 4.1): the automaton volume. eps_v = (1/Omega0) sum_j
-// S (q_ij - q0_ij) over the pairs that carry force (total form: no drift), its increment and rate,
-// sigma_m = f_EOS(eps_v) + q (laws/VolumeResponse.hpp, laws/Viscosity.hpp) and K'(eps_v).
+// Step 5 of the 2D step (docs/formulation.md 2.3, 4.1): the automaton volume. eps_v = (1/Omega0)
+// sum_j S (q_ij - q0_ij) over the pairs that carry force (total form: no drift), its increment and
+// rate, sigma_m = f_EOS(eps_v) + q (laws/VolumeResponse.hpp, laws/Viscosity.hpp) and K'(eps_v).
 //
-// With hourglass control [CHOICE] (formulation.md 5 flags it: the volumetric term barely resists
-// short-wavelength modes, only the 2G pair springs do, and at K'/G >> 1 the lattice folds), also
-// the strain tensor E that best fits the automaton's linked pairs' central strains
+// With hourglass control [CHOICE] (docs/formulation.md 5 flags it: the volumetric term barely
+// resists short-wavelength modes, only the 2G pair springs do, and at K'/G >> 1 the lattice folds),
+// also the strain tensor E that best fits the automaton's linked pairs' central strains
 // (laws/StrainFit.hpp); the next stage gives each side h K'(eps_v) (eps_i(j) - n.E.n). For any
 // affine deformation the residual is zero, so Hooke's law, the wave speeds and the HEL are
 // untouched; non-affine modes (checkerboard, a pressurised automaton pushing a stretched neighbour
@@ -38,12 +38,20 @@ inline VolumeGather gather(const step::PairView& p, const step::Incidence& inc, 
         const double nx = p.nx[q], ny = p.ny[q];
         const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
         const double e = qs[q] / q0s[q] - 1.0;
-        g.a00 += gx * gx; g.a01 += gx * gy; g.a02 += gx * gxy;
-        g.a11 += gy * gy; g.a12 += gy * gxy; g.a22 += gxy * gxy;
-        g.b0 += gx * e; g.b1 += gy * e; g.b2 += gxy * e;
+        g.a00 += gx * gx;
+        g.a01 += gx * gy;
+        g.a02 += gx * gxy;
+        g.a11 += gy * gy;
+        g.a12 += gy * gxy;
+        g.a22 += gxy * gxy;
+        g.b0 += gx * e;
+        g.b1 += gy * e;
+        g.b2 += gxy * e;
     });
     return g;
 }
+
+constexpr double kOffsetKept = 0.9; // share of a broken pair's volume offset kept per step
 
 // A pair that broke open leaves its last S (q - q0) > 0 in the automaton's volume: dropping it at
 // once would jump eps_v, and sigma_m with it, by up to K'/6 in one step (an impulse that drove the
@@ -51,8 +59,6 @@ inline VolumeGather gather(const step::PairView& p, const step::Incidence& inc, 
 // tension, never past eps_v = 0, and the strain energy it releases is booked as fracture energy
 // (docs/physics-notes.md); it never adds compression, so it never creates energy. Returns the
 // volume with the offset; adds the released energy to fadeWork.
-constexpr double kOffsetKept = 0.9; // share of a broken pair's volume offset kept per step
-
 inline double fadeOffset(const step::AutomatonView& a, const MaterialModel& m, std::size_t k,
                          double vol, double& fadeWork) {
     if (!(a.volOffset[k] > 0.0)) return vol;
@@ -69,57 +75,60 @@ inline double fadeOffset(const step::AutomatonView& a, const MaterialModel& m, s
 } // namespace
 
 void Simulation::stageAutomatonVolume() {
-    const std::size_t nb =
-        step::forBlocks(work_->volume, automata.size(), [&](step::VolumeSums& s, std::size_t begin, std::size_t end) {
-        if (work_->quiet.skipsAutomata(begin)) return;
-        const double d = config.referenceSize;
-        const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
-        const double cld = config.viscosity.linear * d;
-        const double invDt = 1.0 / dt_;
-        const bool hourglass = config.hourglass > 0.0;
-        const std::size_t lattice = latticePairs_;
-        const MaterialModel* const mat = materials.data();
-        const step::Incidence inc = work_->lists();
-        const step::PairView p(pairs);
-        const step::AutomatonView a(automata);
-        // The block's sums and maxima in registers, stored once at the end.
-        double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
-        for (std::size_t k = begin; k < end; ++k) {
-            const VolumeGather g = gather(p, inc, k, lattice, hourglass);
-            const MaterialModel& m = mat[a.material[k]];
-            const double vol = fadeOffset(a, m, k, g.vol, fadeWork);
-            a.volSum[k] = vol;
-            const double ev = vol / a.volume0[k];
-            const double tangent = m.response.tangent(ev);
-            a.tangentK[k] = tangent;
-            if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
-            const double dev = ev - a.epsV[k];
-            a.dEpsV[k] = dev;
-            a.epsV[k] = ev;
-            const double rate = dev * invDt;
-            const double q = laws::bulkViscosity(m.density, m.c0, rate, cq2d2, cld);
-            if (rate < 0.0) {
-                maxRate = std::max(maxRate, -rate);
-                viscPower += q * rate * a.volume0[k];
+    const std::size_t nb = step::forBlocks(
+        work_->volume, automata.size(),
+        [&](step::VolumeSums& s, std::size_t begin, std::size_t end) {
+            if (work_->quiet.skipsAutomata(begin)) return;
+            const double d = config.referenceSize;
+            const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
+            const double cld = config.viscosity.linear * d;
+            const double invDt = 1.0 / dt_;
+            const bool hourglass = config.hourglass > 0.0;
+            const std::size_t lattice = latticePairs_;
+            const MaterialModel* const mat = materials.data();
+            const step::Incidence inc = work_->lists();
+            const step::PairView p(pairs);
+            const step::AutomatonView a(automata);
+            // The block's sums and maxima in registers, stored once at the end.
+            double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
+            for (std::size_t k = begin; k < end; ++k) {
+                const VolumeGather g = gather(p, inc, k, lattice, hourglass);
+                const MaterialModel& m = mat[a.material[k]];
+                const double vol = fadeOffset(a, m, k, g.vol, fadeWork);
+                a.volSum[k] = vol;
+                const double ev = vol / a.volume0[k];
+                const double tangent = m.response.tangent(ev);
+                a.tangentK[k] = tangent;
+                if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
+                const double dev = ev - a.epsV[k];
+                a.dEpsV[k] = dev;
+                a.epsV[k] = ev;
+                const double rate = dev * invDt;
+                const double q = laws::bulkViscosity(m.density, m.c0, rate, cq2d2, cld);
+                if (rate < 0.0) {
+                    maxRate = std::max(maxRate, -rate);
+                    viscPower += q * rate * a.volume0[k];
+                }
+                a.sigmaM[k] = m.response.stress(ev) + q;
+                if (ev <= -1.0 && s.firstCollapsed < 0)
+                    s.firstCollapsed = static_cast<std::int64_t>(k);
+                if (m.response.capped(ev) && !a.cappedOnce[k]) {
+                    a.cappedOnce[k] = 1;
+                    if (s.firstCapped < 0) s.firstCapped = static_cast<std::int64_t>(k);
+                    ++s.capped;
+                }
+                if (!hourglass) continue;
+                const laws::StrainFit fit =
+                    laws::fitStrain(g.a00, g.a01, g.a02, g.a11, g.a12, g.a22, g.b0, g.b1, g.b2);
+                a.exx[k] = fit.ok ? fit.exx : NAN; // no fit: too few directions
+                a.eyy[k] = fit.ok ? fit.eyy : NAN;
+                a.exy[k] = fit.ok ? fit.exy : NAN;
             }
-            a.sigmaM[k] = m.response.stress(ev) + q;
-            if (ev <= -1.0 && s.firstCollapsed < 0) s.firstCollapsed = static_cast<std::int64_t>(k);
-            if (m.response.capped(ev) && !a.cappedOnce[k]) {
-                a.cappedOnce[k] = 1;
-                if (s.firstCapped < 0) s.firstCapped = static_cast<std::int64_t>(k);
-                ++s.capped;
-            }
-            if (!hourglass) continue;
-            const laws::StrainFit fit = laws::fitStrain(g.a00, g.a01, g.a02, g.a11, g.a12, g.a22, g.b0, g.b1, g.b2);
-            a.exx[k] = fit.ok ? fit.exx : NAN; // no fit: too few directions
-            a.eyy[k] = fit.ok ? fit.eyy : NAN;
-            a.exy[k] = fit.ok ? fit.exy : NAN;
-        }
-        s.fadeWork = fadeWork;
-        s.viscousPower = viscPower;
-        s.maxRate = maxRate;
-        s.maxStiffness = maxStiff;
-    });
+            s.fadeWork = fadeWork;
+            s.viscousPower = viscPower;
+            s.maxRate = maxRate;
+            s.maxStiffness = maxStiff;
+        });
     double maxRate = 0.0, viscPower = 0.0, maxTangent = 0.0;
     std::int64_t collapsed = -1;
     for (std::size_t b = 0; b < nb; ++b) {
@@ -132,7 +141,8 @@ void Simulation::stageAutomatonVolume() {
         if (s.capped > 0) {
             const auto first = static_cast<std::size_t>(s.firstCapped);
             automata.cappedOnce[first] = 0; // noteCapped marks it again and makes the warning
-            noteCapped(first, automata.epsV[first], materials[automata.material[first]].response.kMax);
+            noteCapped(first, automata.epsV[first],
+                       materials[automata.material[first]].response.kMax);
             cappedCount_ += s.capped - 1;
         }
     }
@@ -142,8 +152,8 @@ void Simulation::stageAutomatonVolume() {
     // up the shock adiabat) must not wait for that: shrink at once when K' outgrew the last dt.
     if (maxTangent > step::kStiffeningTrigger * stiffestAtUpdate_) updateTimeStep2D();
     if (collapsed >= 0)
-        stop(Instability::Kind::VolumeCollapse, collapsed, "volumetric strain", automata.epsV[collapsed],
-             time_ + dt_);
+        stop(Instability::Kind::VolumeCollapse, collapsed, "volumetric strain",
+             automata.epsV[collapsed], time_ + dt_);
 }
 
 } // namespace mca

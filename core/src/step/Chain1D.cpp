@@ -1,6 +1,6 @@
-// The stages of the 1D chain (formulation.md 5, 6.1): each pair is one cell of reference length r0
-// split equally between its two automata, and eps is the cell's volumetric strain. No shear,
-// rotation, plasticity, fracture or contact stage.
+// The stages of the 1D chain (docs/formulation.md 5, 6.1): each pair is one cell of reference
+// length r0 split equally between its two automata, and eps is the cell's volumetric strain. No
+// shear, rotation, plasticity, fracture or contact stage.
 #include "step/Work.hpp"
 
 #include "mca/laws/Viscosity.hpp"
@@ -42,7 +42,7 @@ void Simulation::stagePairKinematics1D() {
              p.eps[collapsed], time_ + dt_);
 }
 
-// formulation.md 2.3 and 4.1: sigma = f(eps) + q(eps_rate) on each side, averaged (2.4).
+// docs/formulation.md 2.3 and 4.1: sigma = f(eps) + q(eps_rate) on each side, averaged (2.4).
 void Simulation::stagePairResponse1D() {
     auto& p = pairs;
     auto& a = automata;
@@ -75,7 +75,7 @@ void Simulation::stagePairResponse1D() {
     if (maxTangent > step::kStiffeningTrigger * stiffest1D_) updateTimeStep();
 }
 
-// formulation.md 2.1 and 2.4: F_ij = S sigma n_ij with n_ij = +x; exact action-reaction.
+// docs/formulation.md 2.1 and 2.4: F_ij = S sigma n_ij with n_ij = +x; exact action-reaction.
 void Simulation::stagePairForces1D() {
     auto& p = pairs;
     auto& a = automata;

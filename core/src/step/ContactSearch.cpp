@@ -1,4 +1,4 @@
-// Step 3 of the 2D step (formulation.md 3.3): contacts between automata that are not lattice
+// Step 3 of the 2D step (docs/formulation.md 3.3): contacts between automata that are not lattice
 // neighbours, from a uniform cell grid with cell size d (1 + skin). Candidates within that range
 // are kept as unlinked pairs, so contact history (s, tau) persists while they stay near; the list
 // is rebuilt when an automaton moved more than skin/2 since the last build.
@@ -6,7 +6,8 @@
 // Only automata with a free side (fewer than six linked pairs: a body's surface, or a broken pair)
 // take part [CHOICE, measured]: an automaton with all six neighbours linked has every other
 // automaton at sqrt3 d or more, beyond the search range, unless its own lattice is crushed by a
-// third, which breaks pairs first (kCrushedStrain, kCrushedPlastic). The grid geometry and the
+// third, which breaks pairs first (an automaton crushed or deformed that far without a broken pair
+// takes part all the same: kCrushedStrain, kCrushedPlastic). The grid geometry and the
 // order of the list are those of the search over all automata (config.fullContactSearch; a test
 // checks that both give the same bits).
 #include "step/Work.hpp"
@@ -21,8 +22,8 @@ using Found = step::ContactSearchState::Found;
 
 // An automaton this crushed or this deformed takes part in the search even with all its pairs
 // linked: its lattice no longer keeps the others out of range.
-constexpr double kCrushedStrain = -0.1;  // eps_v
-constexpr double kCrushedPlastic = 0.1;  // eps_p
+constexpr double kCrushedStrain = -0.1; // eps_v
+constexpr double kCrushedPlastic = 0.1; // eps_p
 // A grid of more cells than this many per automaton (plus a fixed allowance) means something
 // flew off: an instability the other checks have not caught yet.
 constexpr double kMaxCellsPerAutomaton = 64.0;
@@ -48,8 +49,9 @@ bool isLatticeNeighbour(const step::IncidenceLists& l, std::int32_t i, std::int3
 // Each contact (i < j) once: from i, or from j where i is no candidate. Its place in the list is
 // that of the search over all automata: by i, then by the neighbour cell of j (row by row), then
 // by j. Candidates c0..c1, into out.
-void searchFrom(const Automata& a, const step::ContactSearchState& cs, const step::IncidenceLists& l,
-                const Grid& g, std::size_t c0, std::size_t c1, std::vector<Found>& out) {
+void searchFrom(const Automata& a, const step::ContactSearchState& cs,
+                const step::IncidenceLists& l, const Grid& g, std::size_t c0, std::size_t c1,
+                std::vector<Found>& out) {
     const double cut2 = g.cut * g.cut;
     for (std::size_t c = c0; c < c1; ++c) {
         const std::int32_t k32 = cs.candidates[c];
@@ -62,13 +64,14 @@ void searchFrom(const Automata& a, const step::ContactSearchState& cs, const ste
                 for (std::int32_t m = cs.cellHead[static_cast<std::size_t>(uy * g.nx + ux)]; m >= 0;
                      m = cs.cellNext[static_cast<std::size_t>(m)]) {
                     const bool fromI = m > k32;
-                    if (m == k32 || (!fromI && cs.candidateNow[static_cast<std::size_t>(m)])) continue;
+                    if (m == k32 || (!fromI && cs.candidateNow[static_cast<std::size_t>(m)]))
+                        continue;
                     const double dx = a.x[m] - a.x[k], dy = a.y[m] - a.y[k];
                     if (dx * dx + dy * dy > cut2) continue;
                     if (isLatticeNeighbour(l, k32, m)) continue;
                     // Cell offset of j seen from i: 0..8, row by row.
                     const auto offset = static_cast<std::uint32_t>(fromI ? (oy + 1) * 3 + (ox + 1)
-                                                                        : (1 - oy) * 3 + (1 - ox));
+                                                                         : (1 - oy) * 3 + (1 - ox));
                     out.push_back({fromI ? k32 : m, fromI ? m : k32, offset});
                 }
             }
@@ -105,7 +108,7 @@ void Simulation::stageContactSearch() {
 
     const auto [xmin, xmax] = std::minmax_element(a.x.begin(), a.x.end());
     const auto [ymin, ymax] = std::minmax_element(a.y.begin(), a.y.end());
-    if (contactGridTooLarge(((*xmax - *xmin) / cut + 1.0) * ((*ymax - *ymin) / cut + 1.0))) return;
+    if (contactGridUnusable(((*xmax - *xmin) / cut + 1.0) * ((*ymax - *ymin) / cut + 1.0))) return;
     const Grid g{*xmin, *ymin, cut, static_cast<std::int64_t>((*xmax - *xmin) / cut) + 1,
                  static_cast<std::int64_t>((*ymax - *ymin) / cut) + 1};
     const auto cells = static_cast<std::size_t>(g.nx * g.ny);
@@ -122,8 +125,8 @@ void Simulation::stageContactSearch() {
     }
     cs.candidates.clear();
     for (std::size_t k = 0; k < n; ++k) {
-        const bool candidate = config.fullContactSearch || cs.candidate[k] || a.epsV[k] < kCrushedStrain ||
-                               a.epsP[k] > kCrushedPlastic;
+        const bool candidate = config.fullContactSearch || cs.candidate[k] ||
+                               a.epsV[k] < kCrushedStrain || a.epsP[k] > kCrushedPlastic;
         cs.candidateNow[k] = candidate;
         if (candidate) cs.candidates.push_back(static_cast<std::int32_t>(k));
     }
@@ -131,7 +134,8 @@ void Simulation::stageContactSearch() {
     // the list is the serial one for any number of threads.
     const std::size_t nc = cs.candidates.size();
     const auto parts = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
-    if (cs.foundPart.size() < parts) cs.foundPart.resize(parts); // the first search with more threads
+    if (cs.foundPart.size() < parts)
+        cs.foundPart.resize(parts); // the first search with more threads
 #pragma omp parallel for schedule(static, 1) if (nc >= kParallelSearchMin)
     for (std::int64_t t = 0; t < static_cast<std::int64_t>(parts); ++t) {
         auto& out = cs.foundPart[static_cast<std::size_t>(t)];
@@ -142,19 +146,28 @@ void Simulation::stageContactSearch() {
     cs.found.clear();
     for (std::size_t t = 0; t < parts; ++t)
         cs.found.insert(cs.found.end(), cs.foundPart[t].begin(), cs.foundPart[t].end());
-    for (std::size_t k = 0; k < n; ++k) cs.cellHead[cs.cellOfAutomaton[k]] = -1; // empty for the next
+    for (std::size_t k = 0; k < n; ++k)
+        cs.cellHead[cs.cellOfAutomaton[k]] = -1; // empty for the next
     sortFound(cs.found);
     rebuildContacts();
     buildContactIncidence();
     if (work_->quiet.tracking) disturbBlocksOfContacts();
 }
 
-// A grid far larger than the automata need means something flew off: stop rather than allocate
-// it, naming the automaton farthest from its reference centre.
-bool Simulation::contactGridTooLarge(double spanCells) {
+// A position that is not finite (NaN forces at t = 0, say) makes no grid, and a grid far larger
+// than the automata need means something flew off: stop rather than build it, naming the automaton
+// (the first non-finite one, or the one farthest from its reference centre).
+bool Simulation::contactGridUnusable(double spanCells) {
     const auto& a = automata;
     const std::size_t n = a.size();
-    if (spanCells <= kMaxCellsPerAutomaton * static_cast<double>(n) + kMaxCellsAllowance) return false;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (std::isfinite(a.x[k]) && std::isfinite(a.y[k])) continue;
+        stop(Instability::Kind::NonFinite, static_cast<std::int64_t>(k), "position (m)",
+             std::isfinite(a.x[k]) ? a.y[k] : a.x[k], time_ + dt_);
+        return true;
+    }
+    if (spanCells <= kMaxCellsPerAutomaton * static_cast<double>(n) + kMaxCellsAllowance)
+        return false;
     std::size_t far = 0;
     double worst = -1.0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -164,7 +177,8 @@ bool Simulation::contactGridTooLarge(double spanCells) {
             far = k;
         }
     }
-    stop(Instability::Kind::Runaway, static_cast<std::int64_t>(far), "displacement (m)", worst, time_ + dt_);
+    stop(Instability::Kind::Runaway, static_cast<std::int64_t>(far), "displacement (m)", worst,
+         time_ + dt_);
     return true;
 }
 
@@ -189,9 +203,11 @@ void Simulation::rebuildContacts() {
         cs.freshI.push_back(f.i);
         cs.freshJ.push_back(f.j);
     }
-    std::vector<double>* kept[9] = {&p.r, &p.qi, &p.qj, &p.sI, &p.sJ, &p.tauI, &p.tauJ, &p.nx, &p.ny};
+    std::vector<double>* kept[9] = {&p.r,    &p.qi,   &p.qj, &p.sI, &p.sJ,
+                                    &p.tauI, &p.tauJ, &p.nx, &p.ny};
     for (int f = 0; f < 9; ++f)
-        cs.oldContact[f].assign(kept[f]->begin() + static_cast<std::ptrdiff_t>(base), kept[f]->end());
+        cs.oldContact[f].assign(kept[f]->begin() + static_cast<std::ptrdiff_t>(base),
+                                kept[f]->end());
     cs.oldActive.assign(p.active.begin() + static_cast<std::ptrdiff_t>(base), p.active.end());
     const std::size_t total = base + cs.freshI.size();
     for (auto* v : p.doubleArrays()) v->resize(total, 0.0);

@@ -1,5 +1,6 @@
-// The energy balance (formulation.md 5, docs/physics-notes.md "Energy bookkeeping"): the kinetic
-// and stored energy of the state, the running dissipation of every category, the blow-up check.
+// The energy balance (docs/formulation.md 5, docs/physics-notes.md "Energy bookkeeping"): the
+// kinetic and stored energy of the state, the running dissipation of every category, the blow-up
+// check.
 #include "step/Work.hpp"
 
 #include "mca/laws/StrainFit.hpp"
@@ -28,8 +29,8 @@ EnergyBalance Simulation::energy() const {
         e.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
     }
     // Velocity Verlet's kinetic energy at a whole step, with v_(n-1/2) = v_n - dt/2 F_n/m and
-    // v_(n+1/2) = v_n + dt/2 F_n/m: (m/2) v_(n-1/2).v_(n+1/2) = (m/2) v_n^2 - dt^2 F_n^2/(8m). For a
-    // linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
+    // v_(n+1/2) = v_n + dt/2 F_n/m: (m/2) v_(n-1/2).v_(n+1/2) = (m/2) v_n^2 - dt^2 F_n^2/(8m). For
+    // a linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
     // scheme; (m/2) v_n^2 alone oscillates by dt^2 F^2/8m (up to 3e-4 of the energy in the long run
     // of issue 6, bounded, no drift). Prescribed automata (inverse mass 0) have no such term.
     e.kinetic -= verletKineticTerm();
@@ -73,10 +74,12 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
     elastic.assign(bodies, 0.0);
     const double d = config.referenceSize;
     for (std::size_t k = 0; k < a.size(); ++k) {
-        kinetic[a.body[k]] += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] +
-                                                 d * d / 8.0 * a.omega[k] * a.omega[k]);
+        kinetic[a.body[k]] +=
+            0.5 * a.mass[k] *
+            (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] + d * d / 8.0 * a.omega[k] * a.omega[k]);
         if (!config.oneDimensional && config.manyBody)
-            elastic[a.body[k]] += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
+            elastic[a.body[k]] +=
+                a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
     }
     if (config.oneDimensional) {
         elastic[0] = energy().elastic;
@@ -87,8 +90,10 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
         if (!p.active[k] || p.state[k] != PairState::Linked) continue;
         const double Gi = materials[a.material[p.i[k]]].shearModulus;
         const double Gj = materials[a.material[p.j[k]]].shearModulus;
-        elastic[a.body[p.i[k]]] += p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
-        elastic[a.body[p.j[k]]] += p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
+        elastic[a.body[p.i[k]]] +=
+            p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
+        elastic[a.body[p.j[k]]] +=
+            p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
     }
     // A contact's energy, each side's half to its body.
     for (std::size_t k = latticePairs_; k < p.size(); ++k) {
@@ -115,11 +120,11 @@ double Simulation::hourglassSideEnergy(std::size_t k) const {
     const auto& p = pairs;
     const auto& a = automata;
     const double h = config.hourglass;
-    if (!(h > 0.0) || config.oneDimensional || !p.active[k] || p.state[k] != PairState::Linked) return 0.0;
-    double e = 0.0;
-    e += laws::hourglassEnergy(p.area[k], p.q0i[k], p.hgI[k], h * a.tangentK[static_cast<std::size_t>(p.i[k])]);
-    e += laws::hourglassEnergy(p.area[k], p.q0j[k], p.hgJ[k], h * a.tangentK[static_cast<std::size_t>(p.j[k])]);
-    return e;
+    if (!(h > 0.0) || config.oneDimensional || !p.active[k] || p.state[k] != PairState::Linked)
+        return 0.0;
+    return laws::hourglassPairEnergy(h, p.area[k], p.q0i[k], p.q0j[k], p.hgI[k], p.hgJ[k],
+                                     a.tangentK[static_cast<std::size_t>(p.i[k])],
+                                     a.tangentK[static_cast<std::size_t>(p.j[k])]);
 }
 
 // What contact k holds is S r0 times the mean of its two materials' contact energy densities at
@@ -160,8 +165,8 @@ void Simulation::checkEnergy() {
         std::int64_t worst = 0;
         double worstKe = -1.0;
         for (std::size_t k = 0; k < automata.size(); ++k) {
-            const double ke = automata.mass[k] * (automata.vx[k] * automata.vx[k] +
-                                                  automata.vy[k] * automata.vy[k]);
+            const double ke = automata.mass[k] *
+                              (automata.vx[k] * automata.vx[k] + automata.vy[k] * automata.vy[k]);
             if (!(ke <= worstKe)) {
                 worstKe = ke;
                 worst = static_cast<std::int64_t>(k);

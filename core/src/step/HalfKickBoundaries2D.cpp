@@ -1,6 +1,7 @@
-// Step 10 of the 2D step (formulation.md 5, 4.2): the forces of each automaton's pairs, gathered in
-// pair order; V, omega += a dt/2; damped edges V_x <- (1 - kappa) V_x and absorbing edges (a
-// viscous force -rho0 c S V) last; then the bookkeeping of the step and the runaway check.
+// Step 10 of the 2D step (docs/formulation.md 5, 4.2): the forces of each automaton's pairs,
+// gathered in pair order; V, omega += a dt/2; damped edges V_x <- (1 - kappa) V_x and absorbing
+// edges (a viscous force -rho0 c S V) last; then the bookkeeping of the step and the
+// non-finite and blow-up check.
 #include "step/Views.hpp"
 #include "step/Work.hpp"
 
@@ -60,15 +61,18 @@ void kickBlock(const step::PairView& p, const step::AutomatonView& a, const step
 } // namespace
 
 void Simulation::stageHalfKickBoundaries2D() {
-    const KickParams c{0.5 * dt_, dt_, config.edgeDamping, config.referenceSize,
+    const KickParams c{0.5 * dt_,
+                       dt_,
+                       config.edgeDamping,
+                       config.referenceSize,
                        0.5 * std::sqrt(3.0) * config.referenceSize, // row spacing x 1 m
                        materials.data()};
     const step::Incidence inc = work_->lists();
-    const std::size_t nb =
-        step::forBlocks(work_->kick, automata.size(), [&](step::KickSums& s, std::size_t begin, std::size_t end) {
-        if (work_->quiet.skipsAutomata(begin)) return;
-        kickBlock(step::PairView(pairs), step::AutomatonView(automata), inc, c, s, begin, end);
-    });
+    const std::size_t nb = step::forBlocks(
+        work_->kick, automata.size(), [&](step::KickSums& s, std::size_t begin, std::size_t end) {
+            if (work_->quiet.skipsAutomata(begin)) return;
+            kickBlock(step::PairView(pairs), step::AutomatonView(automata), inc, c, s, begin, end);
+        });
     bool finite = true;
     for (std::size_t b = 0; b < nb; ++b) {
         ledger_.damping += work_->kick[b].edgeWork;

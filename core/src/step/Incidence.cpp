@@ -54,7 +54,8 @@ void Simulation::buildContactIncidence() {
     for (std::size_t k = latticePairs_; k < p.size(); ++k) {
         const auto e = static_cast<std::int32_t>(2 * k);
         const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
-        const auto ei = static_cast<std::size_t>(next[i]++), ej = static_cast<std::size_t>(next[j]++);
+        const auto ei = static_cast<std::size_t>(next[i]++),
+                   ej = static_cast<std::size_t>(next[j]++);
         l.conList[ei] = e;
         l.conList[ej] = e + 1;
         l.conWeight[ei] = p.area[k] * p.q0i[k] / automata.volume0[i];

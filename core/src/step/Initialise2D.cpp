@@ -101,7 +101,8 @@ void Simulation::reserveScratch() {
     for (std::size_t k = 0; k < n; ++k) {
         if (automata.linked0[k] >= kFullyLinked) continue;
         cs.candidate[k] = 1;
-        for (std::int32_t e = l.nbrStart[k]; e < l.nbrStart[k + 1]; ++e) cs.candidate[l.nbrList[e]] = 1;
+        for (std::int32_t e = l.nbrStart[k]; e < l.nbrStart[k + 1]; ++e)
+            cs.candidate[l.nbrList[e]] = 1;
     }
     cs.xAtBuild.assign(n, 0.0);
     cs.yAtBuild.assign(n, 0.0);
@@ -129,7 +130,8 @@ void Simulation::takeLatticeReference() {
     // Centres inside the period first, as the drift keeps them (a periodic builder may put a centre
     // on x = period, which the first drift moves to 0, changing its pairs' lengths by round-off).
     const double w = config.periodicWidth;
-    for (std::size_t k = 0; k < a.size() && w > 0.0; ++k) a.x[k] = a.x0[k] = step::intoPeriod(a.x[k], w);
+    for (std::size_t k = 0; k < a.size() && w > 0.0; ++k)
+        a.x[k] = a.x0[k] = step::intoPeriod(a.x[k], w);
     for (std::size_t k = 0; k < latticePairs_; ++k) {
         const double dx = step::wrap(a.x[p.j[k]] - a.x[p.i[k]], config.periodicWidth);
         const double dy = a.y[p.j[k]] - a.y[p.i[k]];

@@ -1,15 +1,15 @@
 // Steps 7-9 of the 2D step, per pair: the pair forces.
 //
-// The radial return scales the sides of linked pairs by their automaton's M (formulation.md 3.1).
-// Fracture (formulation.md 3.2, laws/Fracture.hpp): a linked pair switches to unlinked when its
-// central stress reaches sigma_t, the mean plastic strain of its automata reaches eps_f, or the
-// Drucker-Prager equivalent stress reaches sigma_c, each threshold scaled by min(xi_i, xi_j). The
-// switch zeroes s and tau at once; from then on the pair acts only in compression, as a contact.
-// Forces (formulation.md 2.4, 3.3, 4.1): sigma_ij = (sigma_i(j) + sigma_j(i))/2 and tau likewise,
-// the same on both automata (exact action-reaction); unlinked pairs push only (sigma <= 0,
-// laws/Contact.hpp) and their tau is capped at mu |sigma| (laws/Friction.hpp); a small dashpot on
-// the slip rate damps rotational ringing. F on i = S (sigma n + tau t), on j the opposite; torques
-// q_i S tau on i and q_j S tau on j.
+// The radial return scales the sides of linked pairs by their automaton's M (docs/formulation.md
+// 3.1). Fracture (docs/formulation.md 3.2, laws/Fracture.hpp): a linked pair switches to unlinked
+// when its central stress reaches sigma_t, the mean plastic strain of its automata reaches eps_f,
+// or the Drucker-Prager equivalent stress reaches sigma_c, each threshold scaled by min(xi_i,
+// xi_j). The switch zeroes s and tau at once; from then on the pair acts only in compression, as a
+// contact. Forces (docs/formulation.md 2.4, 3.3, 4.1): sigma_ij = (sigma_i(j) + sigma_j(i))/2 and
+// tau likewise, the same on both automata (exact action-reaction); unlinked pairs push only (sigma
+// <= 0, laws/Contact.hpp) and their tau is capped at mu |sigma| (laws/Friction.hpp); a small
+// dashpot on the slip rate damps rotational ringing. F on i = S (sigma n + tau t), on j the
+// opposite; torques q_i S tau on i and q_j S tau on j.
 #include "step/Views.hpp"
 #include "step/Work.hpp"
 
@@ -61,20 +61,20 @@ inline bool reachesFracture(const step::AutomatonView& a, const MaterialModel& m
     if (laws::tensileFracture(sigma, st, weakest)) return true;
     if (laws::failureStrainFracture(a.epsP[i], a.epsP[j], ef, weakest)) return true;
     if (!(sc > 0.0)) return false;
-    const double eq = laws::druckerPragerStress(st, sc, a.vonMises[i], a.vonMises[j], a.sigmaM[i], a.sigmaM[j]);
+    const double eq =
+        laws::druckerPragerStress(st, sc, a.vonMises[i], a.vonMises[j], a.sigmaM[i], a.sigmaM[j]);
     return laws::druckerPragerFracture(eq, sc, weakest);
 }
 
 // The energy a linked pair holds, released when it breaks: its sides' (with their path shares)
 // and the hourglass terms' (which still act in this step's force, then vanish).
-inline double storedEnergy(const step::PairView& p, const step::AutomatonView& a, const MaterialModel& mi,
-                           const MaterialModel& mj, double hourglass, std::size_t k, std::int32_t i,
-                           std::int32_t j) {
-    double hg = 0.0;
-    if (hourglass > 0.0) {
-        hg += laws::hourglassEnergy(p.area[k], p.q0i[k], p.hgI[k], hourglass * a.tangentK[i]);
-        hg += laws::hourglassEnergy(p.area[k], p.q0j[k], p.hgJ[k], hourglass * a.tangentK[j]);
-    }
+inline double storedEnergy(const step::PairView& p, const step::AutomatonView& a,
+                           const MaterialModel& mi, const MaterialModel& mj, double hourglass,
+                           std::size_t k, std::int32_t i, std::int32_t j) {
+    const double hg = hourglass > 0.0 ? laws::hourglassPairEnergy(hourglass, p.area[k], p.q0i[k],
+                                                                  p.q0j[k], p.hgI[k], p.hgJ[k],
+                                                                  a.tangentK[i], a.tangentK[j])
+                                      : 0.0;
     return p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], mi.shearModulus) +
                         p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], mj.shearModulus)) +
            p.pathI[k] + p.pathJ[k] + hg;
@@ -84,10 +84,11 @@ inline double storedEnergy(const step::PairView& p, const step::AutomatonView& a
 // uniaxial strain of its own overlap (laws::brokenPairCap; it creates a little energy: 0.26 % of
 // E0 at 5000 m/s, docs/physics-notes.md). Its sides follow the force it carries, so that s does
 // not grow without bound behind the cap (it would count as stored and plastic energy).
-inline double brokenPairStress(const step::PairView& p, const step::AutomatonView& a, const MaterialModel& mi,
-                               const MaterialModel& mj, std::size_t k, std::int32_t i, std::int32_t j,
-                               double sigma) {
-    const double stiff = 0.5 * (a.tangentK[i] + a.tangentK[j] + 4.0 * (mi.shearModulus + mj.shearModulus) / 3.0);
+inline double brokenPairStress(const step::PairView& p, const step::AutomatonView& a,
+                               const MaterialModel& mi, const MaterialModel& mj, std::size_t k,
+                               std::int32_t i, std::int32_t j, double sigma) {
+    const double stiff =
+        0.5 * (a.tangentK[i] + a.tangentK[j] + 4.0 * (mi.shearModulus + mj.shearModulus) / 3.0);
     const double capped = laws::brokenPairCap(sigma, stiff, p.r[k] - p.r0[k], p.r0[k]);
     if (capped != sigma) {
         const double shift = capped - sigma;
@@ -101,8 +102,9 @@ inline double brokenPairStress(const step::PairView& p, const step::AutomatonVie
 // tangential force over the slip (velocity Verlet's trapezoid). A contact stores nothing
 // (energy()): what its tangential spring takes up before it slides is given back only while it
 // stays closed, and is lost when it opens.
-inline double applyFriction(const step::PairView& p, const MaterialModel& mi, const MaterialModel& mj,
-                            const ForceParams& c, std::size_t k, double sigma, double& tau) {
+inline double applyFriction(const step::PairView& p, const MaterialModel& mi,
+                            const MaterialModel& mj, const ForceParams& c, std::size_t k,
+                            double sigma, double& tau) {
     // The tangential force at the start of the step (the sides before this step's trial).
     const double tauOld = tau - (mi.shearModulus * p.dGamI[k] + mj.shearModulus * p.dGamJ[k]);
     const double f = laws::coulombFactor(tau, c.mu, sigma);
@@ -162,9 +164,10 @@ void forcesOfBlock(const step::PairView& p, const step::AutomatonView& a, const 
         }
         double tau = 0.5 * (p.tauI[k] + p.tauJ[k]);
         if (k >= c.lattice) {
-            // A contact found by the search (formulation.md 3.3 [CHOICE], laws/Contact.hpp): its
-            // materials' mean stress in uniaxial strain at its own overlap eps = h/r0, a function
-            // of h alone that starts from 0 when the contact closes; its overlap is not in eps_v.
+            // A contact found by the search (docs/formulation.md 3.3 [CHOICE], laws/Contact.hpp):
+            // its materials' mean stress in uniaxial strain at its own overlap eps = h/r0, a
+            // function of h alone that starts from 0 when the contact closes; its overlap is not in
+            // eps_v.
             const double eps = (p.r[k] - p.r0[k]) / p.r0[k];
             sigma = 0.5 * (mi.contactStress(eps) + mj.contactStress(eps));
             p.sI[k] = p.sJ[k] = 0.0;
@@ -189,16 +192,24 @@ void forcesOfBlock(const step::PairView& p, const step::AutomatonView& a, const 
 void Simulation::stagePairForces2D() {
     const std::size_t lattice = latticePairs_;
     if (work_->brokeNow.size() < lattice) work_->brokeNow.assign(lattice, 0);
-    const ForceParams c{config.friction,   config.viscosity.shear, dt_,     config.hourglass,
-                        config.plasticity, config.fracture,        config.manyBody, lattice,
-                        materials.data(),  work_->impedance.data()};
+    const ForceParams c{config.friction,
+                        config.viscosity.shear,
+                        dt_,
+                        config.hourglass,
+                        config.plasticity,
+                        config.fracture,
+                        config.manyBody,
+                        lattice,
+                        materials.data(),
+                        work_->impedance.data()};
     const step::QuietSkip& quiet = work_->quiet;
     std::uint8_t* const brokeNow = work_->brokeNow.data();
-    const std::size_t nb =
-        step::forBlocks(work_->forces, pairs.size(), [&](step::ForceSums& s, std::size_t begin, std::size_t end) {
-        if (quiet.skipsPairs(begin, end, lattice)) return;
-        forcesOfBlock(step::PairView(pairs), step::AutomatonView(automata), c, brokeNow, s, begin, end);
-    });
+    const std::size_t nb = step::forBlocks(
+        work_->forces, pairs.size(), [&](step::ForceSums& s, std::size_t begin, std::size_t end) {
+            if (quiet.skipsPairs(begin, end, lattice)) return;
+            forcesOfBlock(step::PairView(pairs), step::AutomatonView(automata), c, brokeNow, s,
+                          begin, end);
+        });
     double dash = 0.0;
     for (std::size_t b = 0; b < nb; ++b) {
         const step::ForceSums& s = work_->forces[b];

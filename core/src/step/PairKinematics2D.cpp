@@ -1,8 +1,8 @@
-// Step 4 of the 2D step (formulation.md 2.2): pair kinematics. Delta h from the positions, Delta l
-// from the slip at the contact point, and their split between the two sides so that the specific
-// forces stay equal (laws/PairSplit.hpp), with the lagged sigma_m and Delta eps_v (SRC-3). An
-// unlinked pair carries force only while it overlaps (h < 0); when it starts to, its state is reset
-// to the current geometry (formulation.md 3.3).
+// Step 4 of the 2D step (docs/formulation.md 2.2): pair kinematics. Delta h from the positions,
+// Delta l from the slip at the contact point, and their split between the two sides so that the
+// specific forces stay equal (laws/PairSplit.hpp), with the lagged sigma_m and Delta eps_v (SRC-3).
+// An unlinked pair carries force only while it overlaps (h < 0); when it starts to, its state is
+// reset to the current geometry (docs/formulation.md 3.3).
 #include "step/Views.hpp"
 #include "step/Work.hpp"
 
@@ -99,9 +99,9 @@ void split(const step::PairView& p, const step::AutomatonView& a, const Kinemati
     }
 }
 
-// The slip Delta l = [(V_j - V_i).t - omega_i q_ij - omega_j q_ji] Delta t (formulation.md 2.2) as a
-// midpoint quadrature over the step: (V_j - V_i).t Delta t is r Delta phi, and the lever arms are
-// the mid-step q. With t and q taken at the end of the step instead, each step was off by
+// The slip Delta l = [(V_j - V_i).t - omega_i q_ij - omega_j q_ji] Delta t (docs/formulation.md
+// 2.2) as a midpoint quadrature over the step: (V_j - V_i).t Delta t is r Delta phi, and the lever
+// arms are the mid-step q. With t and q taken at the end of the step instead, each step was off by
 // Delta phi Delta h / r, a first-order error that built up a spurious tau and an energy drift
 // growing as (t dt)^2 (docs/physics-notes.md). Then its split into Delta gamma per side.
 void slip(const step::PairView& p, const step::AutomatonView& a, const KinematicsParams& c,
@@ -111,8 +111,9 @@ void slip(const step::PairView& p, const step::AutomatonView& a, const Kinematic
         const std::int32_t i = p.i[k], j = p.j[k];
         const double qi = p.qi[k], qj = p.qj[k];
         const double qiMid = w.qiMid[k - begin], qjMid = w.qjMid[k - begin];
-        const double dl = (qi + qj) * (w.dPhi[k - begin] -
-                                       (a.omega[i] * qiMid + a.omega[j] * qjMid) * c.dt / (qiMid + qjMid));
+        const double dl =
+            (qi + qj) * (w.dPhi[k - begin] -
+                         (a.omega[i] * qiMid + a.omega[j] * qjMid) * c.dt / (qiMid + qjMid));
         p.slipRate[k] = dl / c.dt;
         const double Rt = c.relax * (p.tauJ[k] - p.tauI[k]);
         const laws::SideStrains g = laws::splitIncrement(c.shear[i], c.shear[j], qi, qj, dl, Rt);
@@ -129,15 +130,16 @@ void Simulation::stagePairKinematics2D() {
     const KinematicsParams c{config.periodicWidth, dt_, config.splitRelaxation, config.manyBody,
                              work_->shear.data()};
     const step::QuietSkip& quiet = work_->quiet;
-    step::forBlocks(work_->none, pairs.size(), [&](step::NoSums&, std::size_t begin, std::size_t end) {
-        if (quiet.skipsPairs(begin, end, latticePairs_)) return;
-        const step::PairView p(pairs);
-        const step::AutomatonView a(automata);
-        KinematicsScratch w;
-        geometry(p, a, c, begin, end, w);
-        split(p, a, c, begin, end, w);
-        slip(p, a, c, begin, end, w);
-    });
+    step::forBlocks(work_->none, pairs.size(),
+                    [&](step::NoSums&, std::size_t begin, std::size_t end) {
+                        if (quiet.skipsPairs(begin, end, latticePairs_)) return;
+                        const step::PairView p(pairs);
+                        const step::AutomatonView a(automata);
+                        KinematicsScratch w;
+                        geometry(p, a, c, begin, end, w);
+                        split(p, a, c, begin, end, w);
+                        slip(p, a, c, begin, end, w);
+                    });
 }
 
 } // namespace mca

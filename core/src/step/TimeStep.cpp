@@ -1,4 +1,4 @@
-// The time step (formulation.md 5) and the end of each step: the stable dt from the current
+// The time step (docs/formulation.md 5) and the end of each step: the stable dt from the current
 // largest tangent modulus, the bookkeeping every step ends with, and stopping on numerical trouble.
 #include "step/Work.hpp"
 
@@ -50,15 +50,17 @@ void Simulation::updateTimeStep() {
 void Simulation::updateTimeStep2D() {
     const auto& a = automata;
     double maxTangent = 0.0; // max (K' + 4G/3)/rho
-    stiffestAtUpdate_ = 0.0;  // max K'/rho over compressed automata
+    stiffestAtUpdate_ = 0.0; // max K'/rho over compressed automata
     for (std::size_t k = 0; k < a.size(); ++k) {
         const MaterialModel& m = materials[a.material[k]];
         maxTangent = std::max(maxTangent, (a.tangentK[k] + 4.0 * m.shearModulus / 3.0) / m.density);
-        if (a.epsV[k] < 0.0) stiffestAtUpdate_ = std::max(stiffestAtUpdate_, a.tangentK[k] / m.density);
+        if (a.epsV[k] < 0.0)
+            stiffestAtUpdate_ = std::max(stiffestAtUpdate_, a.tangentK[k] / m.density);
     }
     double rotLimit = 1e300, maxC0 = 0.0;
     for (const auto& m : materials) {
-        rotLimit = std::min(rotLimit, config.referenceSize / (2.0 * std::sqrt(2.0) * m.shearSpeed()));
+        rotLimit =
+            std::min(rotLimit, config.referenceSize / (2.0 * std::sqrt(2.0) * m.shearSpeed()));
         maxC0 = std::max(maxC0, m.c0);
     }
     const double cl = std::sqrt(maxTangent);
@@ -70,7 +72,7 @@ void Simulation::updateTimeStep2D() {
 }
 
 // What every step ends with, 1D and 2D: the viscous work and the boundary work of the step
-// (trapezoid over the driven automata's power), and the runaway check of the kick.
+// (trapezoid over the driven automata's power), and the non-finite and blow-up check of the kick.
 void Simulation::endStep(bool finite) {
     ledger_.viscous += viscousPower_ * dt_;
     const double power = drivenPower();
@@ -87,7 +89,8 @@ void Simulation::endStep(bool finite) {
                  std::isfinite(a.vx[k]) ? a.vy[k] : a.vx[k], time_ + dt_);
             return;
         }
-        const double v = std::max({std::abs(a.vx[k]), std::abs(a.vy[k]), std::abs(a.omega[k]) * config.referenceSize});
+        const double v = std::max(
+            {std::abs(a.vx[k]), std::abs(a.vy[k]), std::abs(a.omega[k]) * config.referenceSize});
         if (v > top) {
             top = v;
             fastest = static_cast<std::int64_t>(k);

@@ -85,7 +85,8 @@ private:
 };
 
 // The contact search (step/ContactSearch.cpp): its cell grid, the candidates, the contacts found
-// and the scratch of a rebuild, all sized once at initialise.
+// and the scratch of a rebuild, sized once at initialise (the cell grid by the first search: it
+// grows only).
 struct ContactSearchState {
     struct Found {
         std::int32_t i, j;
@@ -93,13 +94,13 @@ struct ContactSearchState {
     };
     std::vector<std::int32_t> cellHead, cellNext; // cell lists (cellHead all -1 between searches)
     std::vector<std::int32_t> candidates;
-    std::vector<std::uint8_t> candidate;       // free side, or a neighbour with one (monotone)
-    std::vector<std::size_t> cellOfAutomaton;  // scratch of a search: each automaton's cell
-    std::vector<std::uint8_t> candidateNow;    // scratch of a search: isCandidate per automaton
+    std::vector<std::uint8_t> candidate;      // free side, or a neighbour with one (monotone)
+    std::vector<std::size_t> cellOfAutomaton; // scratch of a search: each automaton's cell
+    std::vector<std::uint8_t> candidateNow;   // scratch of a search: isCandidate per automaton
     std::vector<Found> found;
     std::vector<std::vector<Found>> foundPart; // per part of a parallel search
     std::vector<double> xAtBuild, yAtBuild;    // positions at the last build
-    double maxMove2 = 0.0; // largest squared displacement since the last build
+    double maxMove2 = 0.0;                     // largest squared displacement since the last build
     bool built = false;
     // Scratch of a rebuild: the new contacts, where each was before, the old contact block.
     std::vector<std::int32_t> freshI, freshJ;
@@ -118,9 +119,9 @@ struct QuietSkip {
     std::vector<std::int32_t> pairBlockLo, pairBlockHi;    // automaton blocks of a pair block
     std::vector<std::uint8_t> nearDisturbed;               // scratch of update()
     std::size_t undisturbedBlocks = 0;
-    bool tracking = false;  // some block may still be undisturbed: check after each step
-    bool skip = false;      // some block is left out of this step
-    bool firstStep = true;  // the first step computes every block, then checks them all
+    bool tracking = false; // some block may still be undisturbed: check after each step
+    bool skip = false;     // some block is left out of this step
+    bool firstStep = true; // the first step computes every block, then checks them all
 
     // The block graph of the lattice pairs; the first step computes all.
     void setUp(const Pairs& pairs, std::size_t automata, std::size_t latticePairs, bool enabled);
@@ -161,7 +162,8 @@ struct alignas(64) KickSums {
 
 // Runs body(sums, begin, end) over fixed blocks of [0, n), in parallel; returns the block count.
 // Each block's sums start from their defaults; `blocks` grows only with the contact list.
-template <class Sums, class F> std::size_t forBlocks(std::vector<Sums>& blocks, std::size_t n, F&& body) {
+template <class Sums, class F>
+std::size_t forBlocks(std::vector<Sums>& blocks, std::size_t n, F&& body) {
     const std::size_t nb = (n + kBlock - 1) / kBlock;
     if (blocks.size() < nb) blocks.resize(nb + nb / 2 + 1);
     const auto count = static_cast<std::int64_t>(nb);

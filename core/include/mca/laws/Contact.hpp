@@ -1,4 +1,4 @@
-// The normal laws of unlinked pairs (formulation.md 3.3), pure functions.
+// The normal laws of unlinked pairs (docs/formulation.md 3.3), pure functions.
 //
 // A contact found by the search carries the stress of its materials in uniaxial strain at the
 // strain eps = h/r0 of its own overlap, f(eps) + 4G eps/3 (compression only), with the energy
@@ -17,11 +17,13 @@
 
 namespace mca::laws {
 
-inline double uniaxialContactStress(const VolumeResponse& response, double shearModulus, double eps) {
+inline double uniaxialContactStress(const VolumeResponse& response, double shearModulus,
+                                    double eps) {
     return eps < 0.0 ? response.stress(eps) + 4.0 * shearModulus * eps / 3.0 : 0.0;
 }
 
-inline double uniaxialContactEnergy(const VolumeResponse& response, double shearModulus, double eps) {
+inline double uniaxialContactEnergy(const VolumeResponse& response, double shearModulus,
+                                    double eps) {
     return eps < 0.0 ? response.energy(eps) + 2.0 * shearModulus * eps * eps / 3.0 : 0.0;
 }
 

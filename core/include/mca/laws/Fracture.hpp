@@ -1,11 +1,12 @@
-// The fracture criteria of a linked pair (formulation.md 3.2), pure functions.
+// The fracture criteria of a linked pair (docs/formulation.md 3.2), pure functions.
 //
 // A linked pair switches to unlinked when any criterion is reached; each threshold is scaled by the
 // weaker automaton's strength scatter multiplier, `weakest` = min(xi_i, xi_j), and a threshold of 0
 // switches its criterion off. The thresholds of a pair are the smaller of its two materials'.
 //   (a) tensile:        the pair's central stress sigma >= sigma_t weakest;
-//   (b) failure strain: the mean plastic strain of its automata (eps_p,i + eps_p,j)/2 >= eps_f weakest;
-//   (c) Drucker-Prager: sigma_eq = (alpha + 1)/2 sigma_vM + 3/2 (alpha - 1) sigma_m >= sigma_c
+//   (b) failure strain: the mean plastic strain of its automata (eps_p,i + eps_p,j)/2 >= eps_f
+//   weakest; (c) Drucker-Prager: sigma_eq = (alpha + 1)/2 sigma_vM + 3/2 (alpha - 1) sigma_m >=
+//   sigma_c
 //       weakest, with alpha = sigma_c / sigma_t (1 without a tensile strength) and the pair's mean
 //       von Mises and mean stresses; alpha = 1 reduces it to von Mises.
 #pragma once
@@ -16,19 +17,22 @@ inline bool tensileFracture(double sigma, double tensileStrength, double weakest
     return tensileStrength > 0.0 && sigma >= tensileStrength * weakest;
 }
 
-inline bool failureStrainFracture(double epsPi, double epsPj, double failureStrain, double weakest) {
+inline bool failureStrainFracture(double epsPi, double epsPj, double failureStrain,
+                                  double weakest) {
     return failureStrain > 0.0 && 0.5 * (epsPi + epsPj) >= failureStrain * weakest;
 }
 
 // sigma_eq of criterion (c) from the two automata's von Mises and mean stresses.
-inline double druckerPragerStress(double tensileStrength, double compressiveStrength, double vonMisesI,
-                                  double vonMisesJ, double sigmaMI, double sigmaMJ) {
+inline double druckerPragerStress(double tensileStrength, double compressiveStrength,
+                                  double vonMisesI, double vonMisesJ, double sigmaMI,
+                                  double sigmaMJ) {
     const double alpha = tensileStrength > 0.0 ? compressiveStrength / tensileStrength : 1.0;
     return 0.5 * (alpha + 1.0) * 0.5 * (vonMisesI + vonMisesJ) +
            1.5 * (alpha - 1.0) * 0.5 * (sigmaMI + sigmaMJ);
 }
 
-inline bool druckerPragerFracture(double equivalentStress, double compressiveStrength, double weakest) {
+inline bool druckerPragerFracture(double equivalentStress, double compressiveStrength,
+                                  double weakest) {
     return compressiveStrength > 0.0 && equivalentStress >= compressiveStrength * weakest;
 }
 

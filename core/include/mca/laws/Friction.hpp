@@ -1,9 +1,9 @@
-// The tangential laws of pairs (formulation.md 2.4, 3.3), pure functions.
+// The tangential laws of pairs (docs/formulation.md 2.4, 3.3), pure functions.
 //
-// Coulomb: an unlinked pair's tangential stress is capped at mu |sigma| (it pushes only, sigma <= 0);
-// above the cap it slides and its two sides are scaled by the same factor.
-// Slip dashpot: zeta rho c_s times the slip rate, added to the tangential stress of every pair that
-// carries force, to damp rotational ringing; its power zeta rho c_s v^2 S is always dissipated.
+// Coulomb: an unlinked pair's tangential stress is capped at mu |sigma| (it pushes only, sigma <=
+// 0); above the cap it slides and its two sides are scaled by the same factor. Slip dashpot: zeta
+// rho c_s times the slip rate, added to the tangential stress of every pair that carries force, to
+// damp rotational ringing; its power zeta rho c_s v^2 S is always dissipated.
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,5 @@
-// The split of a pair's deformation between its two sides (formulation.md 2.2), a pure function.
+// The split of a pair's deformation between its two sides (docs/formulation.md 2.2), a pure
+// function.
 //
 // The pair's change of length Delta h (or its slip Delta l) is shared between the sides i and j,
 // of arms a_i and a_j, so that their specific forces stay equal: 2 G_i de_i + sigma_known_i =
@@ -13,7 +14,8 @@ struct SideStrains {
     double i, j;
 };
 
-inline SideStrains splitIncrement(double Gi, double Gj, double ai, double aj, double delta, double R) {
+inline SideStrains splitIncrement(double Gi, double Gj, double ai, double aj, double delta,
+                                  double R) {
     const double den = 2.0 * Gi * aj + 2.0 * Gj * ai;
     if (den > 0.0) return {(2.0 * Gj * delta + aj * R) / den, (2.0 * Gi * delta - ai * R) / den};
     return {delta / (ai + aj), delta / (ai + aj)};

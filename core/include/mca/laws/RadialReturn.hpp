@@ -1,13 +1,14 @@
-// The radial return of an automaton's homogenised deviator (formulation.md 3.1), pure functions.
+// The radial return of an automaton's homogenised deviator (docs/formulation.md 3.1), pure
+// functions.
 //
 // Linear isotropic hardening: sigma_Y = xi sigma_Y0 + H eps_p, xi the automaton's strength scatter
-// multiplier (formulation.md 4.3). When the trial von Mises stress sigma_int exceeds sigma_Y, every
-// deviatoric part of the automaton's linked pair sides is scaled by M = sigma_Y / sigma_int (the
-// homogenisation is linear, so the homogenised deviator lands exactly on the yield surface of the
-// start of the step), and the equivalent plastic strain grows by (sigma_int - sigma_Y)/(3G + H).
-// With hardening (H > 0) the consistent return would land on the surface after the step, sigma_Y +
-// H Delta eps_p: the stress lags it by H/(3G + H) (sigma_int - sigma_Y), one step's hardening
-// (tst_Laws pins this; a known gap, docs/physics-notes.md).
+// multiplier (docs/formulation.md 4.3). When the trial von Mises stress sigma_int exceeds sigma_Y,
+// every deviatoric part of the automaton's linked pair sides is scaled by M = sigma_Y / sigma_int
+// (the homogenisation is linear, so the homogenised deviator lands exactly on the yield surface of
+// the start of the step), and the equivalent plastic strain grows by (sigma_int - sigma_Y)/(3G +
+// H). With hardening (H > 0) the consistent return would land on the surface after the step,
+// sigma_Y + H Delta eps_p: the stress lags it by H/(3G + H) (sigma_int - sigma_Y), one step's
+// hardening (tst_Laws pins this; a known gap, docs/physics-notes.md).
 #pragma once
 
 #include <cmath>
@@ -24,7 +25,8 @@ struct ReturnResult {
     double dEpsP = 0.0;   // increment of the equivalent plastic strain
 };
 
-inline ReturnResult radialReturn(double vonMises, double yield, double shearModulus, double hardening) {
+inline ReturnResult radialReturn(double vonMises, double yield, double shearModulus,
+                                 double hardening) {
     if (!(vonMises > yield)) return {};
     return {true, yield / vonMises, (vonMises - yield) / (3.0 * shearModulus + hardening)};
 }

@@ -1,4 +1,4 @@
-// Bulk (artificial) viscosity of an automaton's volume (formulation.md 4.1), a pure function.
+// Bulk (artificial) viscosity of an automaton's volume (docs/formulation.md 4.1), a pure function.
 //
 // Only under compression (rate < 0): q = -rho0 rate (C_Q^2 d^2 rate - C_L d c0), that is
 // q = -rho0 (C_Q^2 d^2 rate^2 + C_L c0 d |rate|) <= 0: it adds compression and always dissipates,

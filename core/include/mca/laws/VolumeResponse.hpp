@@ -1,10 +1,13 @@
-// VolumeResponse: the mean-stress response f(eps) of an automaton's volume (PHYSICS.md 2.3).
+// VolumeResponse: the mean-stress response f(eps) of an automaton's volume
+// (docs/formulation.md 2.3).
 //
 // Linear (seed eq 2):       f(eps) = K eps.
-// Shock adiabat (eqs 6-7):  f(eps) = K eps / (1 + b eps)^2 for eps < 0,  K' = K (1 - b eps)/(1 + b eps)^3,
+// Shock adiabat (eqs 6-7):  f(eps) = K eps / (1 + b eps)^2 for eps < 0,  K' = K (1 - b eps)/(1 + b
+// eps)^3,
 //                           linear K eps in tension (eps >= 0) [CHOICE: eq 6 softens in tension],
 //                           and beyond the cap strain eps_c, where K'(eps_c) = ratio * K, continued
-//                           linearly with slope K'_max so that f stays monotone and C1 and dt bounded.
+//                           linearly with slope K'_max so that f stays monotone and C1 and dt
+//                           bounded.
 // Sign convention: f is the mean stress, tension positive; in compression f = -p < 0. At a Hugoniot
 // state eps = -U/D the law gives f = -rho0 D U exactly (seed eq 5).
 // energy(eps) is the strain-energy density W with dW/deps = f, W(0) = 0 (J/m^3).
@@ -15,13 +18,13 @@
 namespace mca {
 
 struct VolumeResponse {
-    double K = 0.0;        // bulk modulus rho0 c0^2, Pa
-    double b = 0.0;        // shock-adiabat slope; 0 for the linear law
+    double K = 0.0; // bulk modulus rho0 c0^2, Pa
+    double b = 0.0; // shock-adiabat slope; 0 for the linear law
     bool nonlinear = false;
-    double epsCap = -1.0;  // strain where the tangent reaches kMax (nonlinear only), < 0
-    double kMax = 0.0;     // capped tangent K'_max, Pa
-    double fCap = 0.0;     // f(epsCap), Pa
-    double wCap = 0.0;     // energy(epsCap), J/m^3
+    double epsCap = -1.0; // strain where the tangent reaches kMax (nonlinear only), < 0
+    double kMax = 0.0;    // capped tangent K'_max, Pa
+    double fCap = 0.0;    // f(epsCap), Pa
+    double wCap = 0.0;    // energy(epsCap), J/m^3
 
     static VolumeResponse linear(double K) {
         VolumeResponse r;
@@ -30,7 +33,7 @@ struct VolumeResponse {
         return r;
     }
 
-    // `ratio` = K'_max / K (PHYSICS.md 2.3: 30). b == 0 degenerates to the linear law.
+    // `ratio` = K'_max / K (docs/formulation.md 2.3: 30). b == 0 degenerates to the linear law.
     static VolumeResponse shockAdiabat(double K, double b, double ratio) {
         if (b <= 0.0) return linear(K);
         VolumeResponse r;

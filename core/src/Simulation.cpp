@@ -14,21 +14,10 @@ Simulation::Simulation() : work_(std::make_unique<Work>()) {}
 Simulation::~Simulation() = default;
 
 std::string Instability::message() const {
-    const char* what = "numerical trouble";
-    switch (kind) {
-    case Kind::NonFinite:
-        what = "non-finite value";
-        break;
-    case Kind::VolumeCollapse:
-        what = "automaton volume at or below zero";
-        break;
-    case Kind::EnergyBlowUp:
-        what = "energy blow-up";
-        break;
-    case Kind::Runaway:
-        what = "automaton far outside the scene";
-        break;
-    }
+    // Indexed by Kind: NonFinite, VolumeCollapse, EnergyBlowUp, Runaway.
+    static const char* const kWhat[] = {"non-finite value", "automaton volume at or below zero",
+                                        "energy blow-up", "automaton far outside the scene"};
+    const char* what = kWhat[static_cast<int>(kind)];
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "unstable: %s at automaton %lld, t = %.6g s (step %lld): %s = %.6g", what,

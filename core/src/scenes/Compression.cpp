@@ -174,14 +174,18 @@ SceneCost estimate(const SceneDesc& s) {
     return {automata, 3.0 * automata};
 }
 
-void describeCompression(std::vector<SchemaField>& out) {
-    describe<C>(kCompressionFields, "compression", out);
-}
-
 } // namespace
 
 const SceneKind kCompressionKind{
-    SceneType::Compression, "compression", true, read, check, write, build, makeRecorder, estimate,
-    describeCompression};
+    SceneType::Compression,
+    "compression",
+    true,
+    read,
+    check,
+    write,
+    build,
+    makeRecorder,
+    estimate,
+    [](std::vector<SchemaField>& out) { describe<C>(kCompressionFields, "compression", out); }};
 
 } // namespace mca

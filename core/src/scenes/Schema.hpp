@@ -125,54 +125,37 @@ template <class C, class V, V C::*M> struct MemberOf<M> {
 };
 template <auto M> using ClassOf = typename MemberOf<M>::Class;
 
-// Rows bound to a member M of the struct a table describes.
+// Rows bound to a member M of the struct a table describes: get writes the member as JSON, put
+// converts the checked JSON value to the member's type (an int member from the number it holds).
+template <auto M> constexpr Field<ClassOf<M>> bound(Field<ClassOf<M>> f) {
+    using C = ClassOf<M>;
+    using V = typename MemberOf<M>::Value;
+    f.get = [](const C& t) { return Json(t.*M); };
+    f.put = [](C& t, const Json& v) {
+        if constexpr (std::is_same_v<V, int>)
+            t.*M = static_cast<int>(v.get<double>());
+        else
+            t.*M = v.get<V>();
+    };
+    return f;
+}
 template <auto M>
 constexpr Field<ClassOf<M>> number(const char* key, Range r, Presence p, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Number,
-            .help = help,
-            .range = r,
-            .presence = p,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = v.get<double>(); }};
+    return bound<M>({.key = key, .kind = Kind::Number, .help = help, .range = r, .presence = p});
 }
 template <auto M>
 constexpr Field<ClassOf<M>> integer(const char* key, Range r, Presence p, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Integer,
-            .help = help,
-            .range = r,
-            .presence = p,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = static_cast<int>(v.get<double>()); }};
+    return bound<M>({.key = key, .kind = Kind::Integer, .help = help, .range = r, .presence = p});
 }
 template <auto M>
 constexpr Field<ClassOf<M>> unsignedInteger(const char* key, std::uint64_t max, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Unsigned,
-            .help = help,
-            .max = max,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = v.get<std::uint64_t>(); }};
+    return bound<M>({.key = key, .kind = Kind::Unsigned, .help = help, .max = max});
 }
 template <auto M> constexpr Field<ClassOf<M>> boolean(const char* key, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Boolean,
-            .help = help,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = v.get<bool>(); }};
+    return bound<M>({.key = key, .kind = Kind::Boolean, .help = help});
 }
 template <auto M> constexpr Field<ClassOf<M>> text(const char* key, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Text,
-            .help = help,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = v.get<std::string>(); }};
+    return bound<M>({.key = key, .kind = Kind::Text, .help = help});
 }
 // An enumerated member, by the names of EnumNames<its type>.
 template <auto M>
@@ -188,13 +171,8 @@ constexpr Field<ClassOf<M>> choice(const char* key, Presence p, const char* help
             .put = [](C& t, const Json& v) { t.*M = valueOf<E>(v.get<std::string>()); }};
 }
 template <auto M> constexpr Field<ClassOf<M>> material(const char* key, const char* help) {
-    using C = ClassOf<M>;
-    return {.key = key,
-            .kind = Kind::Material,
-            .help = help,
-            .presence = Presence::Required,
-            .get = [](const C& t) { return Json(t.*M); },
-            .put = [](C& t, const Json& v) { t.*M = v.get<std::string>(); }};
+    return bound<M>(
+        {.key = key, .kind = Kind::Material, .help = help, .presence = Presence::Required});
 }
 
 // Everything that needs the origin (the file name) for its messages.

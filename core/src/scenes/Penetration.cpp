@@ -101,19 +101,9 @@ constexpr std::array<Field<P>, 3> kPenetrationFields{{
      .help = "The plates, stacked downwards from y = 0.",
      .get = writePlates,
      .read = readPlates},
-    {.key = "rod",
-     .kind = Kind::Object,
-     .help = "The long rod.",
-     .get = [](const P& p) { return writeObject<RodDesc>(kRodFields, p.rod); },
-     .read = [](const Reader& r, const Json* v, const std::string& path, P& p,
-                SceneDesc& s) { r.readObject<RodDesc>(*v, path, kRodFields, p.rod, s); },
-     .requiredWhat = "an object with width, length, velocity and material"},
-    {.key = "edges",
-     .kind = Kind::Object,
-     .help = "The lateral edges of the plates.",
-     .get = [](const P& p) { return writeObject<EdgeDesc>(kEdgeFields, p.edges); },
-     .read = [](const Reader& r, const Json* v, const std::string& path, P& p,
-                SceneDesc& s) { r.readObject<EdgeDesc>(*v, path, kEdgeFields, p.edges, s); }},
+    object<&P::rod, kRodFields>("rod", "The long rod.",
+                                "an object with width, length, velocity and material"),
+    object<&P::edges, kEdgeFields>("edges", "The lateral edges of the plates."),
 }};
 
 void read(const Reader& r, const Json& obj, SceneDesc& s) {

@@ -300,6 +300,22 @@ template <class T> Json writeObject(Table<T> table, const T& t) {
     return j;
 }
 
+// A row for the nested object member M, described by its own table (`requiredWhat`: the
+// explanation when it is missing, "" when it is optional).
+template <auto M, const auto& Fields>
+constexpr Field<ClassOf<M>> object(const char* key, const char* help,
+                                   const char* requiredWhat = "") {
+    using C = ClassOf<M>;
+    using V = typename MemberOf<M>::Value;
+    return {.key = key,
+            .kind = Kind::Object,
+            .help = help,
+            .get = [](const C& c) { return writeObject<V>(Fields, c.*M); },
+            .read = [](const Reader& r, const Json* v, const std::string& path, C& c,
+                       SceneDesc& s) { r.readObject<V>(*v, path, Fields, c.*M, s); },
+            .requiredWhat = requiredWhat};
+}
+
 // The cross-field check of 2D bodies, once every field is known: a body must be at least 2
 // automata of solver.automaton_size across in each direction, or the lattice fill gives it no
 // interior pair to load (and a body thinner than one automaton would silently vanish).

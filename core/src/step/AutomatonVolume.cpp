@@ -72,6 +72,61 @@ inline double fadeOffset(const step::AutomatonView& a, const MaterialModel& m, s
     return vol + a.volOffset[k];
 }
 
+struct VolumeParams {
+    double cq2d2, cld, invDt;
+    bool hourglass;
+    std::size_t lattice;
+    const MaterialModel* mat;
+};
+
+// One block of the pass (the views by value: step/Views.hpp).
+[[gnu::noinline]] void volumeBlock(step::PairView p, step::AutomatonView a, step::Incidence inc,
+                                   VolumeParams c, step::VolumeSums& s, std::size_t begin,
+                                   std::size_t end) {
+    const double cq2d2 = c.cq2d2, cld = c.cld, invDt = c.invDt;
+    const bool hourglass = c.hourglass;
+    const std::size_t lattice = c.lattice;
+    const MaterialModel* const mat = c.mat;
+    // The block's sums and maxima in registers, stored once at the end.
+    double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
+    for (std::size_t k = begin; k < end; ++k) {
+        const VolumeGather g = gather(p, inc, k, lattice, hourglass);
+        const MaterialModel& m = mat[a.material[k]];
+        const double vol = fadeOffset(a, m, k, g.vol, fadeWork);
+        a.volSum[k] = vol;
+        const double ev = vol / a.volume0[k];
+        const double tangent = m.response.tangent(ev);
+        a.tangentK[k] = tangent;
+        if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
+        const double dev = ev - a.epsV[k];
+        a.dEpsV[k] = dev;
+        a.epsV[k] = ev;
+        const double rate = dev * invDt;
+        const double q = laws::bulkViscosity(m.density, m.c0, rate, cq2d2, cld);
+        if (rate < 0.0) {
+            maxRate = std::max(maxRate, -rate);
+            viscPower += q * rate * a.volume0[k];
+        }
+        a.sigmaM[k] = m.response.stress(ev) + q;
+        if (ev <= -1.0 && s.firstCollapsed < 0) s.firstCollapsed = static_cast<std::int64_t>(k);
+        if (m.response.capped(ev) && !a.cappedOnce[k]) {
+            a.cappedOnce[k] = 1;
+            if (s.firstCapped < 0) s.firstCapped = static_cast<std::int64_t>(k);
+            ++s.capped;
+        }
+        if (!hourglass) continue;
+        const laws::StrainFit fit =
+            laws::fitStrain(g.a00, g.a01, g.a02, g.a11, g.a12, g.a22, g.b0, g.b1, g.b2);
+        a.exx[k] = fit.ok ? fit.exx : NAN; // no fit: too few directions
+        a.eyy[k] = fit.ok ? fit.eyy : NAN;
+        a.exy[k] = fit.ok ? fit.exy : NAN;
+    }
+    s.fadeWork = fadeWork;
+    s.viscousPower = viscPower;
+    s.maxRate = maxRate;
+    s.maxStiffness = maxStiff;
+}
+
 } // namespace
 
 void Simulation::stageAutomatonVolume() {
@@ -80,54 +135,14 @@ void Simulation::stageAutomatonVolume() {
         [&](step::VolumeSums& s, std::size_t begin, std::size_t end) {
             if (work_->quiet.skipsAutomata(begin)) return;
             const double d = config.referenceSize;
-            const double cq2d2 = config.viscosity.quadratic * config.viscosity.quadratic * d * d;
-            const double cld = config.viscosity.linear * d;
-            const double invDt = 1.0 / dt_;
-            const bool hourglass = config.hourglass > 0.0;
-            const std::size_t lattice = latticePairs_;
-            const MaterialModel* const mat = materials.data();
-            const step::Incidence inc = work_->lists();
-            const step::PairView p(pairs);
-            const step::AutomatonView a(automata);
-            // The block's sums and maxima in registers, stored once at the end.
-            double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
-            for (std::size_t k = begin; k < end; ++k) {
-                const VolumeGather g = gather(p, inc, k, lattice, hourglass);
-                const MaterialModel& m = mat[a.material[k]];
-                const double vol = fadeOffset(a, m, k, g.vol, fadeWork);
-                a.volSum[k] = vol;
-                const double ev = vol / a.volume0[k];
-                const double tangent = m.response.tangent(ev);
-                a.tangentK[k] = tangent;
-                if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
-                const double dev = ev - a.epsV[k];
-                a.dEpsV[k] = dev;
-                a.epsV[k] = ev;
-                const double rate = dev * invDt;
-                const double q = laws::bulkViscosity(m.density, m.c0, rate, cq2d2, cld);
-                if (rate < 0.0) {
-                    maxRate = std::max(maxRate, -rate);
-                    viscPower += q * rate * a.volume0[k];
-                }
-                a.sigmaM[k] = m.response.stress(ev) + q;
-                if (ev <= -1.0 && s.firstCollapsed < 0)
-                    s.firstCollapsed = static_cast<std::int64_t>(k);
-                if (m.response.capped(ev) && !a.cappedOnce[k]) {
-                    a.cappedOnce[k] = 1;
-                    if (s.firstCapped < 0) s.firstCapped = static_cast<std::int64_t>(k);
-                    ++s.capped;
-                }
-                if (!hourglass) continue;
-                const laws::StrainFit fit =
-                    laws::fitStrain(g.a00, g.a01, g.a02, g.a11, g.a12, g.a22, g.b0, g.b1, g.b2);
-                a.exx[k] = fit.ok ? fit.exx : NAN; // no fit: too few directions
-                a.eyy[k] = fit.ok ? fit.eyy : NAN;
-                a.exy[k] = fit.ok ? fit.exy : NAN;
-            }
-            s.fadeWork = fadeWork;
-            s.viscousPower = viscPower;
-            s.maxRate = maxRate;
-            s.maxStiffness = maxStiff;
+            const VolumeParams c{config.viscosity.quadratic * config.viscosity.quadratic * d * d,
+                                 config.viscosity.linear * d,
+                                 1.0 / dt_,
+                                 config.hourglass > 0.0,
+                                 latticePairs_,
+                                 materials.data()};
+            volumeBlock(step::PairView(pairs), step::AutomatonView(automata), work_->lists(), c, s,
+                        begin, end);
         });
     double maxRate = 0.0, viscPower = 0.0, maxTangent = 0.0;
     std::int64_t collapsed = -1;

@@ -14,8 +14,9 @@ struct KickParams {
     const MaterialModel* mat;
 };
 
-void kickBlock(const step::PairView& p, const step::AutomatonView& a, const step::Incidence& inc,
-               const KickParams& c, step::KickSums& s, std::size_t begin, std::size_t end) {
+[[gnu::noinline]] void kickBlock(step::PairView p, step::AutomatonView a,
+                                 const step::Incidence& inc, const KickParams& c, step::KickSums& s,
+                                 std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
         double fx = 0.0, fy = 0.0, torque = 0.0;
         inc.forEach(k, [&](std::size_t q, bool sideJ) {

@@ -6,33 +6,47 @@
 
 namespace mca {
 
+namespace {
+
+struct DriftParams {
+    double h, dt, period;
+    bool track; // the contact list exists: measure the move since its build
+    const double* __restrict xAtBuild;
+    const double* __restrict yAtBuild;
+};
+
+// One block of the pass (the view by value: step/Views.hpp); returns the largest squared move.
+[[gnu::noinline]] double driftBlock(step::AutomatonView a, const DriftParams& c, std::size_t begin,
+                                    std::size_t end) {
+    const double h = c.h, dt = c.dt, period = c.period;
+    double move2 = 0.0;
+    for (std::size_t k = begin; k < end; ++k) {
+        a.vx[k] += h * a.fx[k] * a.invMassX[k];
+        a.vy[k] += h * a.fy[k] * a.invMassY[k];
+        a.omega[k] += h * a.torque[k] * a.invInertia[k];
+        a.x[k] += dt * a.vx[k];
+        a.y[k] += dt * a.vy[k];
+        a.theta[k] += dt * a.omega[k];
+        // Keep centres inside the period so that positions stay small; pairs use minimum images.
+        if (period > 0.0) a.x[k] = step::intoPeriod(a.x[k], period);
+        if (c.track) {
+            const double dx = a.x[k] - c.xAtBuild[k], dy = a.y[k] - c.yAtBuild[k];
+            move2 = std::max(move2, dx * dx + dy * dy);
+        }
+    }
+    return move2;
+}
+
+} // namespace
+
 void Simulation::stageHalfKickDrift2D() {
-    const double h = 0.5 * dt_, dt = dt_, period = config.periodicWidth;
     step::ContactSearchState& cs = work_->contacts;
-    const bool track = cs.built;
-    const double* __restrict xAtBuild = cs.xAtBuild.data();
-    const double* __restrict yAtBuild = cs.yAtBuild.data();
+    const DriftParams c{0.5 * dt_,         dt_, config.periodicWidth, cs.built, cs.xAtBuild.data(),
+                        cs.yAtBuild.data()};
     const std::size_t nb = step::forBlocks(
         work_->drift, automata.size(), [&](step::DriftSums& s, std::size_t begin, std::size_t end) {
             if (work_->quiet.skipsAutomata(begin)) return;
-            const step::AutomatonView a(automata);
-            double move2 = 0.0;
-            for (std::size_t k = begin; k < end; ++k) {
-                a.vx[k] += h * a.fx[k] * a.invMassX[k];
-                a.vy[k] += h * a.fy[k] * a.invMassY[k];
-                a.omega[k] += h * a.torque[k] * a.invInertia[k];
-                a.x[k] += dt * a.vx[k];
-                a.y[k] += dt * a.vy[k];
-                a.theta[k] += dt * a.omega[k];
-                // Keep centres inside the period so that positions stay small; pairs use minimum
-                // images.
-                if (period > 0.0) a.x[k] = step::intoPeriod(a.x[k], period);
-                if (track) {
-                    const double dx = a.x[k] - xAtBuild[k], dy = a.y[k] - yAtBuild[k];
-                    move2 = std::max(move2, dx * dx + dy * dy);
-                }
-            }
-            s.maxMove2 = move2;
+            s.maxMove2 = driftBlock(step::AutomatonView(automata), c, begin, end);
         });
     cs.maxMove2 = 0.0;
     for (std::size_t b = 0; b < nb; ++b)

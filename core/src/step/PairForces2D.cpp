@@ -127,9 +127,9 @@ inline void assemble(const step::PairView& p, std::size_t k, double sigma, doubl
     p.torqueJ[k] = p.qj[k] * S * tau;
 }
 
-void forcesOfBlock(const step::PairView& p, const step::AutomatonView& a, const ForceParams& c,
-                   std::uint8_t* __restrict brokeNow, step::ForceSums& s, std::size_t begin,
-                   std::size_t end) {
+[[gnu::noinline]] void forcesOfBlock(step::PairView p, step::AutomatonView a, const ForceParams& c,
+                                     std::uint8_t* __restrict brokeNow, step::ForceSums& s,
+                                     std::size_t begin, std::size_t end) {
     double dashPower = 0.0;
     for (std::size_t k = begin; k < end; ++k) {
         if (!p.active[k]) {

@@ -31,8 +31,9 @@ struct KinematicsScratch {
 // step from its directions before and after, only where it is used (not for a contact that is
 // apart or opens). An axis that did not turn at all (both automata at rest) has sine +-0 and cosine
 // > 0, and atan2 of that is the sine itself (C Annex F): no call.
-void geometry(const step::PairView& p, const step::AutomatonView& a, const KinematicsParams& c,
-              std::size_t begin, std::size_t end, KinematicsScratch& w) {
+[[gnu::always_inline]] inline void geometry(const step::PairView& p, const step::AutomatonView& a,
+                                            const KinematicsParams& c, std::size_t begin,
+                                            std::size_t end, KinematicsScratch& w) {
     for (std::size_t k = begin; k < end; ++k) {
         const std::int32_t i = p.i[k], j = p.j[k];
         const double dx = step::wrap(a.x[j] - a.x[i], c.period), dy = a.y[j] - a.y[i];
@@ -63,8 +64,9 @@ inline void resetContact(const step::PairView& p, std::size_t k, double r, bool 
 
 // The split (Delta eps per side, the new q) of the pairs that carry force, with the mid-step q
 // kept for their slip.
-void split(const step::PairView& p, const step::AutomatonView& a, const KinematicsParams& c,
-           std::size_t begin, std::size_t end, KinematicsScratch& w) {
+[[gnu::always_inline]] inline void split(const step::PairView& p, const step::AutomatonView& a,
+                                         const KinematicsParams& c, std::size_t begin,
+                                         std::size_t end, KinematicsScratch& w) {
     for (std::size_t k = begin; k < end; ++k) {
         const std::int32_t i = p.i[k], j = p.j[k];
         const double r = p.r[k];
@@ -104,8 +106,9 @@ void split(const step::PairView& p, const step::AutomatonView& a, const Kinemati
 // arms are the mid-step q. With t and q taken at the end of the step instead, each step was off by
 // Delta phi Delta h / r, a first-order error that built up a spurious tau and an energy drift
 // growing as (t dt)^2 (docs/physics-notes.md). Then its split into Delta gamma per side.
-void slip(const step::PairView& p, const step::AutomatonView& a, const KinematicsParams& c,
-          std::size_t begin, std::size_t end, const KinematicsScratch& w) {
+[[gnu::always_inline]] inline void slip(const step::PairView& p, const step::AutomatonView& a,
+                                        const KinematicsParams& c, std::size_t begin,
+                                        std::size_t end, const KinematicsScratch& w) {
     for (std::size_t k = begin; k < end; ++k) {
         if (!w.slips[k - begin]) continue;
         const std::int32_t i = p.i[k], j = p.j[k];
@@ -122,6 +125,16 @@ void slip(const step::PairView& p, const step::AutomatonView& a, const Kinematic
     }
 }
 
+// One block of the pass: the three loops in one function, with their scratch on its stack (the
+// views by value: step/Views.hpp).
+[[gnu::noinline]] void kinematicsBlock(step::PairView p, step::AutomatonView a, KinematicsParams c,
+                                       std::size_t begin, std::size_t end) {
+    KinematicsScratch w;
+    geometry(p, a, c, begin, end, w);
+    split(p, a, c, begin, end, w);
+    slip(p, a, c, begin, end, w);
+}
+
 } // namespace
 
 // Three loops per block (geometry, split, slip): each pair only reads and writes its own data, so
@@ -130,16 +143,11 @@ void Simulation::stagePairKinematics2D() {
     const KinematicsParams c{config.periodicWidth, dt_, config.splitRelaxation, config.manyBody,
                              work_->shear.data()};
     const step::QuietSkip& quiet = work_->quiet;
-    step::forBlocks(work_->none, pairs.size(),
-                    [&](step::NoSums&, std::size_t begin, std::size_t end) {
-                        if (quiet.skipsPairs(begin, end, latticePairs_)) return;
-                        const step::PairView p(pairs);
-                        const step::AutomatonView a(automata);
-                        KinematicsScratch w;
-                        geometry(p, a, c, begin, end, w);
-                        split(p, a, c, begin, end, w);
-                        slip(p, a, c, begin, end, w);
-                    });
+    step::forBlocks(
+        work_->none, pairs.size(), [&](step::NoSums&, std::size_t begin, std::size_t end) {
+            if (quiet.skipsPairs(begin, end, latticePairs_)) return;
+            kinematicsBlock(step::PairView(pairs), step::AutomatonView(automata), c, begin, end);
+        });
 }
 
 } // namespace mca

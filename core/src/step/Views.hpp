@@ -1,8 +1,10 @@
-// The arrays of the state as plain restrict pointers, for the hot loops of the 2D stages: a pass
-// takes one view per block (a few dozen pointer loads per 512 elements) and reads and writes
-// through it, so that nothing is reloaded after a store and the compiler may overlap pairs. Every
-// pointer names its own array; a pass must not reach the same array by another way while it holds
-// a view.
+// The arrays of the state as plain restrict pointers, for the hot loops of the 2D stages. A pass
+// hands one view per block BY VALUE to a kernel function of its own ([[gnu::noinline]]): GCC
+// honours the restrict of the pointers in a by-value parameter, but not of a local copy or a
+// reference, and then nothing is reloaded after a store and the compiler may overlap pairs
+// (callgrind: about 4 % fewer instructions per automaton-step than views held locally). Every
+// pointer names its own array; a kernel must not reach the same array by another way while it
+// holds a view.
 #pragma once
 
 #include "mca/State.hpp"

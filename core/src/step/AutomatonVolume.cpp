@@ -19,38 +19,6 @@ namespace mca {
 
 namespace {
 
-// Of an automaton's lattice pairs (linked or broken; a contact keeps its own energy): the volume
-// sum S (q - q0), and the normal equations of the strain fit over its linked pairs.
-struct VolumeGather {
-    double vol = 0.0;
-    double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
-};
-
-inline VolumeGather gather(const step::PairView& p, const step::Incidence& inc, std::size_t k,
-                           std::size_t lattice, bool hourglass) {
-    VolumeGather g;
-    inc.forEach(k, [&](std::size_t q, bool sideJ) {
-        if (!p.active[q] || q >= lattice) return;
-        const double* __restrict qs = sideJ ? p.qj : p.qi;
-        const double* __restrict q0s = sideJ ? p.q0j : p.q0i;
-        g.vol += p.area[q] * (qs[q] - q0s[q]);
-        if (!hourglass || p.state[q] != PairState::Linked) return;
-        const double nx = p.nx[q], ny = p.ny[q];
-        const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
-        const double e = qs[q] / q0s[q] - 1.0;
-        g.a00 += gx * gx;
-        g.a01 += gx * gy;
-        g.a02 += gx * gxy;
-        g.a11 += gy * gy;
-        g.a12 += gy * gxy;
-        g.a22 += gxy * gxy;
-        g.b0 += gx * e;
-        g.b1 += gy * e;
-        g.b2 += gxy * e;
-    });
-    return g;
-}
-
 constexpr double kOffsetKept = 0.9; // share of a broken pair's volume offset kept per step
 
 // A pair that broke open leaves its last S (q - q0) > 0 in the automaton's volume: dropping it at
@@ -90,9 +58,32 @@ struct VolumeParams {
     // The block's sums and maxima in registers, stored once at the end.
     double fadeWork = 0.0, viscPower = 0.0, maxRate = 0.0, maxStiff = 0.0;
     for (std::size_t k = begin; k < end; ++k) {
-        const VolumeGather g = gather(p, inc, k, lattice, hourglass);
+        // Of the automaton's lattice pairs (linked or broken; a contact keeps its own energy): the
+        // volume sum S (q - q0), and the normal equations of the strain fit over its linked pairs
+        // (accumulated in locals, which the compiler keeps in registers).
+        double vol = 0.0;
+        double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
+        inc.forEach(k, [&](std::size_t q, bool sideJ) {
+            if (!p.active[q] || q >= lattice) return;
+            const double* __restrict qs = sideJ ? p.qj : p.qi;
+            const double* __restrict q0s = sideJ ? p.q0j : p.q0i;
+            vol += p.area[q] * (qs[q] - q0s[q]);
+            if (!hourglass || p.state[q] != PairState::Linked) return;
+            const double nx = p.nx[q], ny = p.ny[q];
+            const double gx = nx * nx, gy = ny * ny, gxy = 2.0 * nx * ny;
+            const double e = qs[q] / q0s[q] - 1.0;
+            a00 += gx * gx;
+            a01 += gx * gy;
+            a02 += gx * gxy;
+            a11 += gy * gy;
+            a12 += gy * gxy;
+            a22 += gxy * gxy;
+            b0 += gx * e;
+            b1 += gy * e;
+            b2 += gxy * e;
+        });
         const MaterialModel& m = mat[a.material[k]];
-        const double vol = fadeOffset(a, m, k, g.vol, fadeWork);
+        vol = fadeOffset(a, m, k, vol, fadeWork);
         a.volSum[k] = vol;
         const double ev = vol / a.volume0[k];
         const double tangent = m.response.tangent(ev);
@@ -115,8 +106,7 @@ struct VolumeParams {
             ++s.capped;
         }
         if (!hourglass) continue;
-        const laws::StrainFit fit =
-            laws::fitStrain(g.a00, g.a01, g.a02, g.a11, g.a12, g.a22, g.b0, g.b1, g.b2);
+        const laws::StrainFit fit = laws::fitStrain(a00, a01, a02, a11, a12, a22, b0, b1, b2);
         a.exx[k] = fit.ok ? fit.exx : NAN; // no fit: too few directions
         a.eyy[k] = fit.ok ? fit.eyy : NAN;
         a.exy[k] = fit.ok ? fit.exy : NAN;

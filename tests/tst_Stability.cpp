@@ -256,7 +256,7 @@ private slots:
         s.solver.plasticity = s.solver.fracture = inelastic;
         auto sim = buildSimulation(s);
         while (sim->time() < s.solver.endTime && !sim->stopped()) sim->step();
-        QVERIFY2(!sim->stopped(), sim->instability()->message().c_str());
+        QVERIFY2(!sim->stopped(), sim->stopped() ? sim->instability()->message().c_str() : "");
         const EnergyBalance e = sim->energy();
         QVERIFY2(std::abs(e.relativeError()) < tolerance,
                  qPrintable(QString("balance %1 (plastic %2 J, friction %3 J, E0 + W_b %4 J)")

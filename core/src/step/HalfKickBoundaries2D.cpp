@@ -19,18 +19,7 @@ struct KickParams {
                                  std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
         double fx = 0.0, fy = 0.0, torque = 0.0;
-        inc.forEach(k, [&](std::size_t q, bool sideJ) {
-            if (!p.active[q]) return;
-            if (sideJ) {
-                fx -= p.fx[q];
-                fy -= p.fy[q];
-                torque += p.torqueJ[q];
-            } else {
-                fx += p.fx[q];
-                fy += p.fy[q];
-                torque += p.torqueI[q];
-            }
-        });
+        step::gatherPairForces(p, inc, k, fx, fy, torque);
         if (a.edge[k] & kEdgeAbsorbing) { // Lysmer-Kuhlemeyer: rho c_L S V_x, rho c_s S V_y
             const MaterialModel& m = c.mat[a.material[k]];
             const double cl = std::sqrt((m.response.K + 4.0 * m.shearModulus / 3.0) / m.density);

@@ -59,12 +59,7 @@ void Simulation::initialise2D() {
     const step::Incidence inc = work_->lists();
     for (std::size_t k = 0; k < n; ++k) {
         double fx = 0.0, fy = 0.0, torque = 0.0;
-        inc.forEach(k, [&](std::size_t q, bool sideJ) {
-            if (!p.active[q]) return;
-            fx += sideJ ? -p.fx[q] : p.fx[q];
-            fy += sideJ ? -p.fy[q] : p.fy[q];
-            torque += sideJ ? p.torqueJ[q] : p.torqueI[q];
-        });
+        step::gatherPairForces(p, inc, k, fx, fy, torque);
         a.fx[k] = fx;
         a.fy[k] = fy;
         a.torque[k] = torque;

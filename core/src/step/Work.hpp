@@ -84,6 +84,25 @@ private:
     }
 };
 
+// The force and torque that automaton k's pairs exert on it, gathered in pair order into fx, fy and
+// torque (the half-kick's, and the forces at t = 0). P: the pairs, or a view of them.
+template <class P>
+inline void gatherPairForces(const P& p, const Incidence& inc, std::size_t k, double& fx,
+                             double& fy, double& torque) {
+    inc.forEach(k, [&](std::size_t q, bool sideJ) {
+        if (!p.active[q]) return;
+        if (sideJ) {
+            fx -= p.fx[q];
+            fy -= p.fy[q];
+            torque += p.torqueJ[q];
+        } else {
+            fx += p.fx[q];
+            fy += p.fy[q];
+            torque += p.torqueI[q];
+        }
+    });
+}
+
 // The contact search (step/ContactSearch.cpp): its cell grid, the candidates, the contacts found
 // and the scratch of a rebuild, sized once at initialise (the cell grid by the first search: it
 // grows only).

@@ -8,12 +8,15 @@
 // mode (mca-studio --offscreen) is checked for its exit codes and its refusal to overwrite.
 // Waits are bounded by generous timeouts; the only timing asserted is the event loop's latency
 // while the solver runs (median under 100 ms), with a wide margin.
+#include "FileDialogs.hpp"
 #include "GraphicsSetup.hpp"
+#include "HelpMenu.hpp"
 #include "LiveBench.hpp"
 #include "LivePlot.hpp"
 #include "MainWindow.hpp"
 #include "MaterialEditor.hpp"
 #include "OffscreenRenderer.hpp"
+#include "ResultsPanel.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
 #include "SceneDocument.hpp"
@@ -29,6 +32,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QDockWidget>
+#include <QTabWidget>
 #include <QComboBox>
 #include <QDir>
 #include <QProgressDialog>
@@ -42,6 +47,10 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QToolButton>
+#include <QDialog>
+#include <QFileDialog>
+#include <QStandardPaths>
+#include <QTextBrowser>
 #include <QtTest>
 
 #include <cmath>
@@ -127,6 +136,15 @@ private slots:
     void cracksAreInTheSnapshotAndDrawn();
     void cliExportsAnImageSequence();
     void windowExportsAnImageSequence();
+    void hoverLeavesTheDocksAlone();
+    void openingASceneClearsTheRun();
+    void editAfterARunMarksItOutOfDate();
+    void fastRunIsConsistentWhenItEnds();
+    void plotsPanelKeepsItsHeight();
+    void plotsAxesLegendsAndExport();
+    void resultsPanelMatchesSummaryJson();
+    void fileDialogsAddTheExtensionAndStartInDocuments();
+    void helpMenuAndShortcuts();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -815,7 +833,14 @@ void tst_Gui::editSeveralPlates() {
     type("penetration.plates.1.thickness", "0.2"); // under 2 automata
     auto* err = window_->findChild<QLabel*>("error:penetration.plates.1.thickness");
     QVERIFY(err && !err->isHidden());
-    QVERIFY2(err->text().contains("penetration.plates.1.thickness = 0.0002"), qPrintable(err->text()));
+    // In the field's unit (mm), naming the field and its path.
+    QVERIFY2(err->text().contains("Thickness = 0.2 mm:") &&
+                 err->text().contains("(penetration.plates.1.thickness)"),
+             qPrintable(err->text()));
+    type("penetration.plates.1.thickness", "-5");
+    QVERIFY2(err->text().contains("Thickness = -5 mm: out of range; allowed 0.001 <= thickness <= "
+                                  "10000 mm"),
+             qPrintable(err->text()));
     QVERIFY(window_->findChild<QLabel*>("error:penetration.plates.0.thickness")->isHidden());
     QVERIFY(!window_->action("run")->isEnabled());
     type("penetration.plates.1.thickness", "12");
@@ -1137,11 +1162,37 @@ void tst_Gui::windowExportsAnImageSequence() {
     QCOMPARE(QDir(out).entryList({"frame-*.png"}, QDir::Files).size(), 4);
     QVERIFY(QDir(out).entryList({"*.partial"}, QDir::Files).isEmpty());
     QVERIFY(!QImage(QDir(out).filePath("frame-0003.png")).isNull());
+    // One movie: the colour scale (the right fifth of each picture: bar and labels) is the same in
+    // every frame, and the chain's fixed right end stays on the same pixel column (one camera).
+    {
+        QList<QImage> frames;
+        for (int k = 0; k < 4; ++k)
+            frames << QImage(SequenceExporter::framePath(out, k)).convertToFormat(QImage::Format_RGB32);
+        const int w = frames[0].width(), h = frames[0].height();
+        const QRgb bg = frames[0].pixel(w / 2, 2);
+        auto rightEnd = [&](const QImage& im) {
+            for (int x = w * 4 / 5; x > 0; --x)
+                if (im.pixel(x, h / 2) != bg) return x;
+            return -1;
+        };
+        for (int k = 1; k < 4; ++k) {
+            QCOMPARE(frames[k].copy(w * 4 / 5, 0, w - w * 4 / 5, h), frames[0].copy(w * 4 / 5, 0, w - w * 4 / 5, h));
+            QCOMPARE(rightEnd(frames[k]), rightEnd(frames[0]));
+        }
+        QVERIFY(rightEnd(frames[0]) > w / 2);
+        QVERIFY(frames[3].copy(0, 0, w * 4 / 5, h) != frames[0].copy(0, 0, w * 4 / 5, h)); // it moves
+    }
     // Not into a non-empty folder unless told.
     QVERIFY(!window_->exportSequence(out, 1e-6, QSize(320, 160), false, &error));
     QVERIFY2(error.contains("not empty"), qPrintable(error));
 
     typeLongChain();
+    // A fixed colour range: no first pass over the long run.
+    auto* automatic = window_->findChild<QCheckBox*>("autoRange");
+    automatic->setChecked(false);
+    edit("rangeMin")->setText("-1e9");
+    edit("rangeMax")->setText("1e9");
+    QVERIFY(!window_->viewPanel()->range().automatic);
     QVERIFY2(window_->exportSequence(dir_.filePath("cancelled"), 1e-6, QSize(320, 160), false, &error),
              qPrintable(error));
     job = window_->sequenceExporter();
@@ -1149,6 +1200,407 @@ void tst_Gui::windowExportsAnImageSequence() {
     job->cancel();
     QVERIFY(!job->running());
     QCOMPARE(job->outcome(), SequenceExporter::Outcome::Cancelled);
+}
+
+// Every dock's width (and the window's), by name.
+QMap<QString, int> dockWidths(QMainWindow* w) {
+    QMap<QString, int> widths;
+    for (QDockWidget* d : w->findChildren<QDockWidget*>()) widths[d->objectName()] = d->width();
+    widths["window"] = w->width();
+    widths["view"] = w->centralWidget()->width();
+    return widths;
+}
+
+// Broken 1: the readout under the pointer, however long its line, never resizes a dock (it used to
+// widen the view and squeeze the scene panel a little more with every longer line).
+void tst_Gui::hoverLeavesTheDocksAlone() {
+    window_->document()->reset(sceneTypeUi("penetration").defaultDocument());
+    QVERIFY(showPreview());
+    QTest::qWait(100);
+    const QMap<QString, int> before = dockWidths(window_.get());
+    QVERIFY2(before.value("sceneDock") > 250, qPrintable(QString::number(before.value("sceneDock"))));
+    const Snapshot* s = window_->preview();
+    QVERIFY(s && s->automata() > 1000);
+    VtkView* view = window_->viewPanel()->view();
+    int shown = 0;
+    int longest = 0;
+    for (int i = 0; i < 200; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i) * (s->automata() - 1) / 199;
+        const QPoint at = view->toWidget(QPointF(s->x[k], s->y[k])).toPoint();
+        if (!view->rect().contains(at)) continue;
+        QTest::mouseMove(view, at);
+        QCoreApplication::processEvents();
+        const QString text = window_->viewPanel()->hoverText();
+        shown += text.startsWith("automaton");
+        longest = std::max(longest, static_cast<int>(text.size()));
+    }
+    QTest::qWait(100); // any relayout has happened
+    QVERIFY2(shown > 150, qPrintable(QString::number(shown)));
+    QVERIFY2(longest > 150, qPrintable(QString::number(longest))); // wider than the view's room
+    QCOMPARE(dockWidths(window_.get()), before);
+}
+
+// Broken 2: opening another scene after a run asks about its unexported results (Cancel keeps
+// them), then clears the run: progress, plots (the new type's tabs), view (the new scene's
+// preview), and a colouring the new scene does not have falls back to pressure.
+void tst_Gui::openingASceneClearsTheRun() {
+    type("solver.end_time", "5");
+    QVERIFY(window_->saveScene(dir_.filePath("short.json"))); // no question about the edits
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    QVERIFY(window_->hasUnsavedResults());
+    const QString penetration = MCA_SOURCE_DIR "/resources/scenes/penetration.json";
+    answer_ = QMessageBox::Cancel;
+    QVERIFY(!window_->openScene(penetration));
+    QVERIFY2(asked_.size() == 1 && asked_.front().contains("not been exported"), qPrintable(asked_.join("|")));
+    QVERIFY(run()->hasRun());
+    QCOMPARE(window_->document()->type(), QString("chain"));
+
+    answer_ = QMessageBox::Discard;
+    QVERIFY(window_->openScene(penetration));
+    QCOMPARE(window_->document()->type(), QString("penetration"));
+    QVERIFY(!run()->hasRun());
+    QCOMPARE(window_->runPanel()->stateText(), QString("idle"));
+    QCOMPARE(window_->findChild<QProgressBar*>("progress")->value(), 0);
+    auto* plots = window_->livePlot();
+    QCOMPARE(plots->count(), sceneTypeUi("penetration").plots.size());
+    QCOMPARE(plots->tabText(0), QString("Rod velocity"));
+    QCOMPARE(plots->rowsShown(), std::size_t(0));
+    QVERIFY(window_->preview()); // the view previews the new scene
+    QCOMPARE(window_->viewPanel()->layer().automata(), window_->preview()->automata());
+    QVERIFY(window_->viewPanel()->notice().isEmpty());
+
+    // Damage, which the penetration has and the chain has not: opening the chain colours by
+    // pressure, not by a field drawn all grey.
+    window_->viewPanel()->setField(Field::Damage);
+    QVERIFY(window_->openScene(MCA_SOURCE_DIR "/resources/scenes/chain-hugoniot.json"));
+    QCOMPARE(window_->viewPanel()->field(), Field::Pressure);
+    auto* combo = window_->findChild<QComboBox*>("fieldCombo");
+    QVERIFY2(!combo->currentText().contains("not in this scene"), qPrintable(combo->currentText()));
+    QCOMPARE(plots->tabText(0), QString("Driven-end stress vs deformation"));
+}
+
+// Broken 2 (cont.): an edit after a run marks its results out of date, above the view and on the
+// plots; undoing it back to the scene that ran clears the mark. An edit during a run is said to
+// apply to the next run (the run goes on with the scene it started with).
+void tst_Gui::editAfterARunMarksItOutOfDate() {
+    type("solver.end_time", "5");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    auto* notice = window_->findChild<QLabel*>("viewNotice");
+    QVERIFY(notice && notice->isHidden());
+    QVERIFY(!window_->resultsOutOfDate());
+    type("chain.driven_velocity", "150");
+    QVERIFY(window_->resultsOutOfDate());
+    QVERIFY(notice->isVisible());
+    QVERIFY2(notice->text().contains("out of date"), qPrintable(notice->text()));
+    QVERIFY(window_->findChild<QDockWidget*>("plotDock")->windowTitle().contains("out of date"));
+    window_->action("undo")->trigger();
+    QVERIFY(!window_->resultsOutOfDate());
+    QVERIFY(notice->isHidden());
+
+    typeLongChain();
+    QVERIFY(window_->resultsOutOfDate()); // the finished run is not this scene's
+    QVERIFY(window_->startRun());
+    QVERIFY(!window_->resultsOutOfDate());
+    QVERIFY(notice->isHidden());
+    QVERIFY(waitFor([&] { return run()->snapshotsTaken() >= 2; }));
+    type("chain.driven_velocity", "120");
+    QVERIFY(run()->isActive());
+    QVERIFY(notice->isVisible());
+    QVERIFY2(notice->text().contains("apply to the next run"), qPrintable(notice->text()));
+    QCOMPARE(run()->scene().chain.drivenVelocity, 100.0); // the run keeps its scene
+    click("stop");
+    QVERIFY(waitFor([&] { return ended.count() == 2; }));
+    QVERIFY2(notice->text().contains("out of date"), qPrintable(notice->text()));
+}
+
+// Broken 3: a run that ends at once (the linear chain, some 3600 steps) leaves the window
+// consistent the moment its end is signalled: progress and state, actions, view and plots all
+// show the final state; the window never froze on the way (the one timing asserted here, with a
+// margin of 10 against the 100 ms measured: the bug froze it for seconds).
+void tst_Gui::fastRunIsConsistentWhenItEnds() {
+    QVERIFY(window_->openScene(MCA_SOURCE_DIR "/resources/scenes/chain-linear.json"));
+    QStringList problems;
+    int checked = 0;
+    connect(run(), &RunController::runEnded, this, [&](RunState state) {
+        ++checked;
+        const Snapshot& s = snap();
+        auto expect = [&](bool ok, const QString& what) { if (!ok) problems << what; };
+        expect(state == RunState::Finished, "state");
+        expect(window_->runPanel()->stateText() == toString(RunState::Finished),
+               "tool bar says " + window_->runPanel()->stateText());
+        auto* bar = window_->findChild<QProgressBar*>("progress");
+        expect(bar->value() == bar->maximum(), QString("progress %1").arg(bar->value()));
+        expect(window_->action("run")->isEnabled(), "Run disabled");
+        expect(!window_->action("stop")->isEnabled(), "Stop enabled");
+        expect(window_->action("reset")->isEnabled(), "Reset disabled");
+        expect(window_->viewPanel()->layer().timeText().contains(formatTime(s.time)),
+               "view shows " + window_->viewPanel()->layer().timeText());
+        const std::size_t rows = run()->history().rowCount();
+        expect(rows > 100, QString("%1 rows").arg(rows));
+        expect(window_->livePlot()->rowsShown() == rows, "plots behind the series");
+        const auto points = window_->livePlot()->points(1, 0); // energies against time
+        expect(static_cast<std::size_t>(points.size()) == rows &&
+                   close(points.back().x(), s.time * 1e6, 1e-9),
+               QString("plot has %1 points of %2").arg(points.size()).arg(rows));
+    });
+    EventLoopProbe probe;
+    probe.start();
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return checked == 1; }));
+    QTest::qWait(100);
+    probe.stop();
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join("; ")));
+    // ... and between the start and the end the window kept answering: the plots took the run's
+    // rows in one go (they used to redraw their line once per row added, freezing the window for
+    // seconds with the tool bar and the plots behind the view). Measured: at most some 100 ms.
+    qInfo("fast run: event-loop latency max %.1f ms, median %.1f ms (%zu samples)", probe.maxMs(),
+          probe.percentileMs(50), probe.samples());
+    QVERIFY2(probe.maxMs() < 1500.0, qPrintable(QString::number(probe.maxMs())));
+}
+
+// Broken 4: the Plots panel keeps the height it was given, empty and full; the view keeps most of
+// the window.
+void tst_Gui::plotsPanelKeepsItsHeight() {
+    auto* dock = window_->findChild<QDockWidget*>("plotDock");
+    QVERIFY(dock);
+    QTest::qWait(300);
+    const int h0 = dock->height();
+    const int view0 = window_->centralWidget()->height();
+    QVERIFY2(h0 < window_->height() / 3, qPrintable(QString::number(h0)));
+    QTest::qWait(2500); // the preview is drawn, the empty charts laid out
+    QCOMPARE(dock->height(), h0);
+    type("solver.end_time", "20");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    for (int k = 0; k < window_->livePlot()->count(); ++k) { // every tab drawn once
+        window_->livePlot()->setCurrentIndex(k);
+        QTest::qWait(100);
+    }
+    QCOMPARE(dock->height(), h0);
+    QCOMPARE(window_->centralWidget()->height(), view0);
+}
+
+// Plots: the axes span the data (time from 0, no negative lengths), the legends are the
+// quantities' names, the units human; a plot exports as PNG and as CSV holding the series'
+// numbers in the axes' units.
+void tst_Gui::plotsAxesLegendsAndExport() {
+    window_->document()->reset(sceneTypeUi("penetration").defaultDocument());
+    window_->document()->setValue("solver.automaton_size", 2.5e-3);
+    window_->document()->setValue("solver.end_time", 1e-5);
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }, 120000));
+    LivePlot* plots = window_->livePlot();
+    QCOMPARE(plots->curveNames(1), (QStringList{"Rod length", "Penetration depth"}));
+    QCOMPARE(plots->yTitle(1), QString("Length (mm)"));
+    QVERIFY(plots->yTitle(2).contains("MJ/m"));
+    QCOMPARE(plots->curveNames(2).front(), QString("Kinetic"));
+    for (int p = 0; p < plots->plotCount(); ++p) {
+        QCOMPARE(plots->xRange(p).x(), 0.0); // time from 0
+        QVERIFY(close(plots->xRange(p).y(), snap().time * 1e6, 1e-9));
+    }
+    QVERIFY(plots->yRange(1).x() >= 0.0); // lengths: not below 0
+    const SeriesHistory& h = run()->history();
+    const int velocity = h.column("rod_velocity_m_s");
+    double vMin = 1e300, vMax = -1e300;
+    for (std::size_t r = 0; r < h.rowCount(); ++r) {
+        vMin = std::min(vMin, h.at(r, static_cast<std::size_t>(velocity)));
+        vMax = std::max(vMax, h.at(r, static_cast<std::size_t>(velocity)));
+    }
+    QVERIFY(plots->yRange(0).x() <= vMin && plots->yRange(0).x() >= vMin - 0.06 * (vMax - vMin) - 1e-9);
+    QVERIFY(plots->yRange(0).y() >= vMax && plots->yRange(0).y() <= vMax + 0.06 * (vMax - vMin) + 1e-9);
+
+    QString error;
+    const QString png = dir_.filePath("plot.png"), csv = dir_.filePath("plot.csv");
+    QVERIFY2(plots->exportPng(1, png, &error), qPrintable(error));
+    const QImage image(png);
+    QVERIFY(!image.isNull() && image.width() > 100 && image.height() > 50);
+    QVERIFY2(plots->exportCsv(1, csv, &error), qPrintable(error));
+    const QStringList rows = readCsv(csv);
+    QCOMPARE(rows.front(), QString::fromUtf8("Time (\u00b5s),Rod length (mm),Penetration depth (mm)"));
+    QCOMPARE(rows.size(), static_cast<qsizetype>(h.rowCount() + 1));
+    const int length = h.column("rod_length_m"), depth = h.column("penetration_depth_m");
+    for (std::size_t r = 0; r < h.rowCount(); r += 7) {
+        const QStringList cells = rows[static_cast<qsizetype>(r + 1)].split(',');
+        QVERIFY(close(cells[0].toDouble(), h.at(r, 0) * 1e6, 1e-8));
+        QVERIFY(close(cells[1].toDouble(), h.at(r, static_cast<std::size_t>(length)) * 1e3, 1e-8));
+        QVERIFY(close(cells[2].toDouble(), h.at(r, static_cast<std::size_t>(depth)) * 1e3, 1e-8));
+    }
+}
+
+// The results panel shows, live and then final, the key results of the run; its final values are
+// those of summary.json of the same scene run by the command-line solver (`mca run`), to the
+// digits shown. The seed's Table 1 values stand beside dU/U0 and dl/l0 for the seed's setup.
+void tst_Gui::resultsPanelMatchesSummaryJson() {
+    struct Case {
+        const char* scene;
+        QStringList sets;
+        QStringList keys; // compared with summary.json
+    };
+    const QList<Case> cases = {
+        {"penetration.json",
+         {"solver.automaton_size=2.5e-3", "solver.end_time=1.2e-5"},
+         {"residual_velocity", "velocity_drop_ratio", "residual_length", "length_loss_ratio",
+          "penetration_depth", "perforated", "entry_lip_height", "exit_lip_height", "broken_pairs",
+          "energy.kinetic", "energy.elastic", "energy.boundary_work"}},
+        {"chain-linear.json",
+         {"solver.end_time=3e-5"},
+         {"final_deformation", "first_plateau_stress", "wave_speed", "energy.kinetic",
+          "energy.elastic"}},
+    };
+    ResultsPanel* panel = window_->resultsPanel();
+    QVERIFY(panel);
+    for (const Case& c : cases) {
+        SceneDesc scene = loadScene(QString(MCA_SOURCE_DIR "/resources/scenes/%1").arg(c.scene).toStdString(),
+                                    [&] {
+                                        std::vector<std::string> v;
+                                        for (const QString& x : c.sets) v.push_back(x.toStdString());
+                                        return v;
+                                    }());
+        const QString file = dir_.filePath(QString("results-%1").arg(c.scene));
+        QFile f(file);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(QByteArray::fromStdString(sceneToJson(scene)));
+        f.close();
+        answer_ = QMessageBox::Discard;
+        QVERIFY(window_->openScene(file));
+        QSignalSpy snapshots(run(), &RunController::snapshotTaken);
+        QSignalSpy ended(run(), &RunController::runEnded);
+        QVERIFY(window_->startRun());
+        QVERIFY(waitFor([&] { return ended.count() == 1; }, 120000));
+        QCOMPARE(run()->state(), RunState::Finished);
+        QVERIFY(panel->isFinal());
+
+        // The same scene by the command-line solver.
+        const QString out = dir_.filePath(QString("results-out-%1").arg(c.scene));
+        QProcess p;
+        p.start(MCA_CLI_PATH, {"run", file, "--out", out});
+        QVERIFY(p.waitForFinished(180000));
+        QCOMPARE(p.exitCode(), 0);
+        QFile sf(out + "/summary.json");
+        QVERIFY(sf.open(QIODevice::ReadOnly));
+        const auto summary = nlohmann::json::parse(sf.readAll().toStdString());
+        for (const QString& key : c.keys) {
+            const nlohmann::json* v = &summary;
+            for (const QString& part : key.split('.')) v = &v->at(part.toStdString());
+            const QString shown = panel->valueText(key);
+            QVERIFY2(!shown.isEmpty(), qPrintable(key));
+            if (v->is_boolean()) {
+                QCOMPARE(shown, QString(v->get<bool>() ? "yes" : "no"));
+                continue;
+            }
+            // "1452 m/s", "12.5 mm", "3.2 %": the number times the unit's factor.
+            const QString number = shown.section(' ', 0, 0);
+            const QString unit = shown.section(' ', 1);
+            const double factor = unit == "mm" ? 1e3 : unit == "%" ? 1e2 : unit == "MPa" ? 1e-6
+                                : unit.startsWith("MJ") ? 1e-6 : 1.0;
+            bool ok = false;
+            const double value = number.toDouble(&ok);
+            QVERIFY2(ok, qPrintable(key + ": " + shown));
+            const double want = v->get<double>() * factor;
+            QVERIFY2(std::abs(value - want) <= 5e-4 * std::abs(want) + 1e-9,
+                     qPrintable(QString("%1: panel %2, summary.json %3").arg(key, shown).arg(want)));
+        }
+        if (QString(c.scene) == "penetration.json") {
+            QCOMPARE(panel->seedText("velocity_drop_ratio"), QString("0.06"));
+            QCOMPARE(panel->seedText("length_loss_ratio"), QString("0.23"));
+            QVERIFY(panel->valueText("energy.kinetic").endsWith("MJ/m"));
+        } else {
+            QVERIFY(panel->seedText("final_deformation").isEmpty());
+        }
+        QVERIFY(window_->resetRun());
+        QVERIFY(panel->keys().isEmpty());
+    }
+    // Live: a long run shows the values of its series as it goes.
+    typeLongChain();
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return run()->history().rowCount() > 5 && !panel->valueText("final_deformation").isEmpty()
+                                 && panel->valueText("final_deformation") != "..."; }));
+    QVERIFY(!panel->isFinal());
+    QCOMPARE(panel->valueText("wave_speed"), QString("..."));
+}
+
+// Files: a scene saved under a name typed without an extension gets ".json" (so that Open, which
+// lists *.json, shows it); the scene dialogs open in the last scene's folder, the export dialogs
+// in the documents folder, not in the scene's.
+void tst_Gui::fileDialogsAddTheExtensionAndStartInDocuments() {
+    QCOMPARE(withSuffix("/x/spaced-oblique", "json"), QString("/x/spaced-oblique.json"));
+    QCOMPARE(withSuffix("/x/a.json", "json"), QString("/x/a.json"));
+    QCOMPARE(withSuffix("/x/run.v2.csv", "csv"), QString("/x/run.v2.csv"));
+    const QString scenes = dir_.filePath("my-scenes");
+    QVERIFY(QDir().mkpath(scenes));
+    QVERIFY(QFile::copy(MCA_SOURCE_DIR "/resources/scenes/chain-linear.json", scenes + "/chain.json"));
+    QVERIFY(window_->openScene(scenes + "/chain.json"));
+    const QString docs = [] {
+        const QString d = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+        return QFileInfo(d).isDir() ? d : QDir::homePath();
+    }();
+    // Drives the modal dialog the action opens: checks where it opened and what it adds, then
+    // types `name` (or cancels).
+    auto drive = [&](const QString& action, QString* openedIn, QString* suffix, const QString& name) {
+        QTimer::singleShot(200, this, [&, name] {
+            auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+            if (!d) return;
+            *openedIn = QDir(d->directory()).absolutePath();
+            *suffix = d->defaultSuffix();
+            if (name.isEmpty()) return d->reject();
+            auto* line = d->findChild<QLineEdit*>("fileNameEdit");
+            if (line) line->setText(name);
+            QMetaObject::invokeMethod(d, "accept");
+        });
+        window_->findChild<QAction*>(action)->trigger();
+    };
+    QString openedIn, suffix;
+    type("chain.automata", "80");
+    drive("saveAs", &openedIn, &suffix, "spaced-oblique");
+    QCOMPARE(openedIn, QDir(scenes).absolutePath()); // the last scene's folder
+    QCOMPARE(suffix, QString("json"));
+    QVERIFY(QFileInfo::exists(scenes + "/spaced-oblique.json"));
+    QVERIFY(!QFileInfo::exists(scenes + "/spaced-oblique"));
+    QCOMPARE(loadScene((scenes + "/spaced-oblique.json").toStdString()).chain.automata, 80);
+    QCOMPARE(window_->document()->filePath(), scenes + "/spaced-oblique.json");
+
+    type("solver.end_time", "2");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    openedIn.clear();
+    QVERIFY(window_->action("exportSeries")->isEnabled());
+    drive("exportSeries", &openedIn, &suffix, QString());
+    QCOMPARE(openedIn, QDir(docs).absolutePath()); // not the scene's folder
+    QCOMPARE(suffix, QString("csv"));
+}
+
+// Help: the user guide (docs/studio.md, with its first-ten-minutes section), the shortcuts read
+// from the actions (Reset and Fit have theirs), About with the version.
+void tst_Gui::helpMenuAndShortcuts() {
+    window_->findChild<QAction*>("userGuide")->trigger();
+    auto* guide = window_->findChild<QTextBrowser*>("userGuideText");
+    QVERIFY(guide && guide->isVisible());
+    QVERIFY(guide->toPlainText().contains("First ten minutes"));
+    QVERIFY(guide->toPlainText().contains("Results"));
+    window_->findChild<QAction*>("shortcuts")->trigger();
+    auto* keys = window_->findChild<QTextBrowser*>("shortcutsText");
+    QVERIFY(keys);
+    const QString text = keys->toPlainText();
+    for (const char* want : {"Ctrl+Shift+R", "Reset", "Ctrl+0", "Fit the view", "Ctrl+R", "F10"})
+        QVERIFY2(text.contains(want), want);
+    QVERIFY(aboutText().contains("0.1.0"));
+    QCOMPARE(window_->action("reset")->shortcut(), QKeySequence("Ctrl+Shift+R"));
+
+    type("solver.end_time", "3");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    // (Key presses reach shortcuts only in an active window, which bare Xvfb does not give: the
+    // action the keys are bound to is triggered instead.)
+    window_->action("reset")->trigger();
+    QVERIFY(waitFor([&] { return !run()->hasRun(); }, 5000)); // reset (the results were discarded)
 }
 
 int main(int argc, char** argv) {

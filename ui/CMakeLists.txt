@@ -30,6 +30,10 @@ add_library(mca_ui STATIC
   ViewPanel.cpp
   SceneHandles.cpp
   LivePlot.cpp
+  ResultsPanel.cpp
+  FileDialogs.cpp
+  ExportCommands.cpp
+  HelpMenu.cpp
   CsvExport.cpp
   MainWindow.cpp
   LiveBench.cpp
@@ -47,6 +51,13 @@ foreach(scene ${MCA_SCENE_FILES})
 endforeach()
 configure_file(EmbeddedScenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp @ONLY)
 target_sources(mca_ui PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp)
+# The user guide (docs/studio.md) is embedded too, for the Help menu.
+set(MCA_GUIDE_FILE ${PROJECT_SOURCE_DIR}/docs/studio.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MCA_GUIDE_FILE})
+file(READ ${MCA_GUIDE_FILE} MCA_GUIDE_TEXT)
+configure_file(EmbeddedGuide.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedGuide.cpp @ONLY)
+target_sources(mca_ui PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedGuide.cpp)
+target_compile_definitions(mca_ui PRIVATE MCA_VERSION="${PROJECT_VERSION}")
 target_include_directories(mca_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mca_ui
   PUBLIC mca_core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts

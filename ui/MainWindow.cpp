@@ -2,12 +2,12 @@
 // questions that protect the user's work.
 #include "MainWindow.hpp"
 
-#include "CsvExport.hpp"
+#include "ExportCommands.hpp"
+#include "FileDialogs.hpp"
+#include "HelpMenu.hpp"
 #include "LivePlot.hpp"
 #include "MaterialEditor.hpp"
-#include "OffscreenExport.hpp"
-#include "OffscreenRenderer.hpp"
-#include "SequenceExport.hpp"
+#include "ResultsPanel.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
 #include "SceneDocument.hpp"
@@ -16,27 +16,25 @@
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
 
-#include <QThread>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
-#include <QFileDialog>
 #include <QFileInfo>
-#include <QInputDialog>
 #include <QLocale>
 #include <QMenuBar>
-#include <QProgressDialog>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QThread>
 #include <QToolBar>
 #include <QUndoStack>
 
 #include "mca/Measures.hpp"
 #include "mca/SceneBuilder.hpp"
+#include "mca/SceneIO.hpp"
 #include "mca/SceneKind.hpp"
 #include "mca/Simulation.hpp"
 
@@ -49,7 +47,9 @@ namespace {
 constexpr int kMaxRecentFiles = 8;
 const char* const kSceneFilter = "Scene files (*.json);;All files (*)";
 
-QString groupedNumber(double v) { return QLocale::c().toString(static_cast<qlonglong>(std::llround(v))).replace(',', ' '); }
+QString groupedNumber(double v) {
+    return QLocale::c().toString(static_cast<qlonglong>(std::llround(v))).replace(',', ' ');
+}
 } // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -66,10 +66,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     buildActions();
     buildDocks();
     buildMenus();
+    ExportCommands::Hooks hooks;
+    hooks.error = [this](const QString& title, const QString& m) { showError(title, m); };
+    hooks.status = [this](const QString& text) { statusBar()->showMessage(text); };
+    hooks.ask = [this](const QString& title, const QString& text, QMessageBox::StandardButtons b,
+                       QMessageBox::StandardButton d) { return asker_(title, text, b, d); };
+    hooks.runRange = [this]() -> std::optional<ColourRange> {
+        if (!run_->hasRun() || resultsOutOfDate()) return std::nullopt;
+        return view_->runRange();
+    };
+    hooks.niceness = solverNiceness_;
+    hooks.threads = solverThreads();
+    exports_ = new ExportCommands(this, run_, view_, doc_, plot_, hooks);
+    connect(exports_, &ExportCommands::seriesWritten, this, [this] {
+        if (isFinal(run_->state())) resultsSaved_ = true; // the whole run is in the file
+    });
 
+    connect(doc_, &SceneDocument::replaced, this, &MainWindow::onDocumentReplaced);
     connect(doc_, &SceneDocument::changed, this, [this] {
         updateActions();
         updateTitle();
+        updateOutOfDate();
     });
     connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
     connect(doc_, &SceneDocument::filePathChanged, this, &MainWindow::updateTitle);
@@ -86,12 +103,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     });
     connect(run_, &RunController::stateChanged, this, [this](RunState st) {
         updateActions();
-        if (st == RunState::Running) statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
+        if (st == RunState::Running)
+            statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
         if (st == RunState::Paused) statusBar()->showMessage(tr("Paused"));
     });
     connect(run_, &RunController::runEnded, this, &MainWindow::onRunEnded);
-    connect(view_, &ViewPanel::fieldChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
-    connect(view_, &ViewPanel::fieldMaskChanged, this, [this] { run_->setFieldMask(view_->fieldMask()); });
+    connect(view_, &ViewPanel::fieldChanged, this,
+            [this] { run_->setFieldMask(view_->fieldMask()); });
+    connect(view_, &ViewPanel::fieldMaskChanged, this,
+            [this] { run_->setFieldMask(view_->fieldMask()); });
 
     preview_ = std::make_unique<Snapshot>();
     previewTimer_.setSingleShot(true);
@@ -134,20 +154,28 @@ void MainWindow::buildActions() {
     make("open", tr("&Open scene..."), QKeySequence::Open, &MainWindow::openDialog);
     make("save", tr("&Save scene"), QKeySequence::Save, &MainWindow::save);
     make("saveAs", tr("Save scene &as..."), QKeySequence::SaveAs, &MainWindow::saveAsDialog);
-    make("exportImage", tr("Export &image..."), QKeySequence(), &MainWindow::exportImageDialog);
+    make("exportImage", tr("Export &image..."), QKeySequence(),
+         [this] { exports_->imageDialog(); });
     make("exportSequence", tr("Export image se&quence..."), QKeySequence(),
-         &MainWindow::exportSequenceDialog);
+         [this] { exports_->sequenceDialog(); });
     make("exportSeries", tr("Export time &series (CSV)..."), QKeySequence(),
-         &MainWindow::exportSeriesDialog);
+         [this] { exports_->seriesDialog(); });
     make("exportField", tr("Export &field snapshot (CSV)..."), QKeySequence(),
-         &MainWindow::exportFieldDialog);
+         [this] { exports_->fieldDialog(); });
+    make("exportPlotPng", tr("Export the &plot shown (PNG)..."), QKeySequence(),
+         [this] { exports_->plotPngDialog(); });
+    make("exportPlotCsv", tr("Export the plot shown (&CSV)..."), QKeySequence(),
+         [this] { exports_->plotCsvDialog(); });
     make("quit", tr("&Quit"), QKeySequence::Quit, &MainWindow::close);
     make("run", tr("Run"), QKeySequence(Qt::CTRL | Qt::Key_R), &MainWindow::startRun);
     make("pause", tr("Pause"), QKeySequence(Qt::Key_F6), [this] { run_->pause(); });
     make("resume", tr("Resume"), QKeySequence(Qt::Key_F5), [this] { run_->resume(); });
     make("step", tr("Step"), QKeySequence(Qt::Key_F10), [this] { run_->step(); });
     make("stop", tr("Stop"), QKeySequence(Qt::SHIFT | Qt::Key_F5), [this] { run_->stop(); });
-    make("reset", tr("Reset"), QKeySequence(), &MainWindow::resetRun);
+    make("reset", tr("Reset"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R),
+         &MainWindow::resetRun);
+    make("fit", tr("&Fit the view"), QKeySequence(Qt::CTRL | Qt::Key_0),
+         [this] { view_->fitToAutomata(); });
     QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
     undo->setObjectName("undo");
     undo->setShortcut(QKeySequence::Undo);
@@ -170,6 +198,8 @@ void MainWindow::buildMenus() {
     file->addAction(action("exportSequence"));
     file->addAction(action("exportSeries"));
     file->addAction(action("exportField"));
+    file->addAction(action("exportPlotPng"));
+    file->addAction(action("exportPlotCsv"));
     file->addSeparator();
     file->addAction(action("quit"));
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
@@ -179,8 +209,11 @@ void MainWindow::buildMenus() {
     for (const char* n : {"run", "pause", "resume", "step", "stop", "reset"})
         runMenu->addAction(action(n));
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    viewMenu->addAction(action("fit"));
+    viewMenu->addSeparator();
     for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu->addAction(d->toggleViewAction());
     for (QToolBar* t : findChildren<QToolBar*>()) viewMenu->addAction(t->toggleViewAction());
+    addHelpMenu(this);
     updateRecentMenu();
 }
 
@@ -214,6 +247,12 @@ void MainWindow::buildDocks() {
     bottom->setObjectName("plotDock");
     bottom->setWidget(plot_);
     addDockWidget(Qt::BottomDockWidgetArea, bottom);
+
+    results_ = new ResultsPanel(this);
+    auto* resultsDock = new QDockWidget(tr("Results"), this);
+    resultsDock->setObjectName("resultsDock");
+    resultsDock->setWidget(results_);
+    splitDockWidget(bottom, resultsDock, Qt::Horizontal);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -224,8 +263,7 @@ bool MainWindow::startRun() {
         showError(tr("The scene cannot run"), doc_->errorMessage());
         return false;
     }
-    if (run_->isActive() || !okToDiscardResults(tr("Start a new run")))
-        return false;
+    if (run_->isActive() || !okToDiscardResults(tr("Start a new run"))) return false;
     previewTimer_.stop();
     previewShown_ = false;
     view_->handles()->setScene(nullptr);
@@ -238,27 +276,70 @@ bool MainWindow::startRun() {
     options.niceness = solverNiceness_;
     options.threads = solverThreads();
     run_->start(*doc_->scene(), options);
+    runSceneText_ = sceneToJson(*doc_->scene());
+    view_->resetRunRange();
     resultsSaved_ = false;
+    updateOutOfDate();
     view_->fitToAutomata();
     statusBar()->showMessage(tr("Running %1").arg(doc_->displayName()));
     updateActions();
     return true;
 }
 
-int MainWindow::solverThreads() { return std::max(1, QThread::idealThreadCount() - 1); }
+int MainWindow::solverThreads() {
+    return std::max(1, QThread::idealThreadCount() - 1);
+}
 
 bool MainWindow::resetRun() {
     if (!run_->hasRun()) return true;
     if (!okToDiscardResults(tr("Reset"))) return false;
-    view_->clear();
-    run_->discard();
-    resultsSaved_ = true;
-    runPanel_->clearProgress();
-    plot_->clear();
-    updateActions();
+    discardRun();
     statusBar()->showMessage(tr("Run discarded"));
     updatePreview(); // back to setting up the scene
     return true;
+}
+
+void MainWindow::discardRun() {
+    view_->clear();
+    run_->discard();
+    resultsSaved_ = true;
+    runSceneText_.clear();
+    runPanel_->clearProgress();
+    plot_->setPlots(doc_->typeUi().plots); // the current scene's plots, empty
+    results_->clear();
+    updateOutOfDate();
+    updateActions();
+}
+
+// Another scene (new or opened; its results were asked about before): the previous run goes,
+// with its progress and plots, and the view previews the new scene in a field it has.
+void MainWindow::onDocumentReplaced() {
+    if (run_->hasRun())
+        discardRun();
+    else
+        plot_->setPlots(doc_->typeUi().plots);
+    updatePreview();
+    view_->chooseAvailableField();
+}
+
+bool MainWindow::resultsOutOfDate() const {
+    if (!run_->hasRun()) return false;
+    return !doc_->isValid() || sceneToJson(*doc_->scene()) != runSceneText_;
+}
+
+// An edit after (or during) a run: the results shown are not the scene's any more. Undoing the
+// edits back to the scene that ran makes them current again.
+void MainWindow::updateOutOfDate() {
+    QString text;
+    if (resultsOutOfDate())
+        text = run_->isActive()
+                   ? tr("The scene has been edited during this run: the run goes on with the scene "
+                        "as it was when it started; the edits apply to the next run.")
+                   : tr("The scene has been edited since this run: the results shown are out of "
+                        "date. Run again, or Reset to see the edited scene.");
+    view_->setNotice(text);
+    if (auto* dock = findChild<QDockWidget*>("plotDock"))
+        dock->setWindowTitle(text.isEmpty() ? tr("Plots") : tr("Plots (out of date)"));
 }
 
 void MainWindow::schedulePreview() {
@@ -290,22 +371,24 @@ void MainWindow::updatePreview() {
             const double steps = std::ceil(estimatedSteps(*scene, *sim));
             const double work = steps * static_cast<double>(sim->automata.size());
             const double rate = QSettings().value("run/automatonStepsPerSecond", 0.0).toDouble();
-            previewText_ = tr("Scene preview: %1 automata, dt = %2, about %3 steps (%4 "
-                              "automaton-steps%5)")
-                               .arg(groupedNumber(static_cast<double>(sim->automata.size())),
-                                    formatTime(sim->dt()), groupedNumber(steps),
-                                    QString::number(work, 'g', 3),
-                                    rate > 0 ? tr(", about %1 at the last run's speed")
-                                                   .arg(formatDuration(work / rate))
-                                             : QString());
+            previewText_ =
+                tr("Scene preview: %1 automata, dt = %2, about %3 steps (%4 "
+                   "automaton-steps%5)")
+                    .arg(groupedNumber(static_cast<double>(sim->automata.size())),
+                         formatTime(sim->dt()), groupedNumber(steps), QString::number(work, 'g', 3),
+                         rate > 0 ? tr(", about %1 at the last run's speed")
+                                        .arg(formatDuration(work / rate))
+                                  : QString());
             previewShown_ = true;
         } catch (const std::exception& e) { // a valid scene the lattice cannot hold
             previewText_ = tr("Scene preview: %1").arg(QString::fromStdString(e.what()));
         }
     }
     view_->setCaption(previewText_);
-    if (previewShown_) view_->showSnapshot(preview_.get());
-    else view_->clear();
+    if (previewShown_)
+        view_->showSnapshot(preview_.get());
+    else
+        view_->clear();
     view_->handles()->setScene(scene);
     view_->view()->update();
 }
@@ -313,21 +396,37 @@ void MainWindow::updatePreview() {
 void MainWindow::onSnapshot() {
     const Snapshot* s = run_->snapshot();
     if (!s) return;
-    view_->showSnapshot(s);
+    view_->noteRunSnapshot(*s);
+    view_->showSnapshot(s, isFinal(s->state));
     runPanel_->showProgress(*s);
     plot_->update(run_->history());
+    results_->showRun(run_->scene(), run_->history(), s);
 }
 
 void MainWindow::onRunEnded(RunState state, const QString& message) {
+    updateOutOfDate(); // "apply to the next run" becomes "out of date"
     QString text;
     switch (state) {
-    case RunState::Finished: text = tr("Finished"); break;
-    case RunState::Stopped: text = tr("Stopped"); break;
-    case RunState::Unstable: text = tr("The run became unstable"); break;
-    case RunState::Failed: text = tr("The run failed"); break;
-    default: break;
+    case RunState::Finished:
+        text = tr("Finished");
+        break;
+    case RunState::Stopped:
+        text = tr("Stopped");
+        break;
+    case RunState::Unstable:
+        text = tr("The run became unstable");
+        break;
+    case RunState::Failed:
+        text = tr("The run failed");
+        break;
+    default:
+        break;
     }
-    if (!message.isEmpty()) text += ": " + message;
+    const Snapshot* last = run_->snapshot();
+    if (state == RunState::Stopped && last) // in the window's units, not the runner's seconds
+        text = tr("Stopped at t = %1 (step %2)").arg(formatTime(last->time)).arg(last->step);
+    else if (!message.isEmpty())
+        text += ": " + message;
     if (const Snapshot* s = run_->snapshot(); s && s->automatonStepsPerSecond > 0)
         QSettings().setValue("run/automatonStepsPerSecond", s->automatonStepsPerSecond);
     statusBar()->showMessage(text);
@@ -343,8 +442,9 @@ void MainWindow::updateActions() {
     const bool active = run_->isActive();
     QAction* runAction = action("run");
     runAction->setEnabled(doc_->isValid() && !active);
-    runAction->setToolTip(doc_->isValid() ? tr("Run the scene")
-                                          : tr("Fix the scene first: %1").arg(doc_->errorMessage()));
+    runAction->setToolTip(doc_->isValid()
+                              ? tr("Run the scene")
+                              : tr("Fix the scene first: %1").arg(doc_->errorMessage()));
     action("pause")->setEnabled(active && st == RunState::Running);
     action("resume")->setEnabled(active && st == RunState::Paused);
     action("step")->setEnabled(active);
@@ -359,20 +459,23 @@ void MainWindow::updateActions() {
 // ---------------------------------------------------------------------------------------------
 // Questions.
 
-bool MainWindow::hasUnsavedResults() const { return run_->hasRun() && !resultsSaved_; }
+bool MainWindow::hasUnsavedResults() const {
+    return run_->hasRun() && !resultsSaved_;
+}
 
 bool MainWindow::okToDiscardResults(const QString& what) {
     if (!hasUnsavedResults()) return true;
-    const auto answer = asker_(
-        what, tr("The results of the current run have not been exported. Discard them?"),
-        QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+    const auto answer =
+        asker_(what, tr("The results of the current run have not been exported. Discard them?"),
+               QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
     return answer == QMessageBox::Discard;
 }
 
 bool MainWindow::okToDiscardEdits() {
     if (!doc_->isModified()) return true;
     const auto answer =
-        asker_(tr("Unsaved scene"), tr("The scene %1 has unsaved changes. Save them?").arg(doc_->displayName()),
+        asker_(tr("Unsaved scene"),
+               tr("The scene %1 has unsaved changes. Save them?").arg(doc_->displayName()),
                QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     if (answer == QMessageBox::Save) return save();
     return answer == QMessageBox::Discard;
@@ -384,7 +487,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
         return;
     }
     writeSettings();
-    if (sequence_) sequence_->cancel(); // stops its solver thread
+    delete exports_; // cancels an image sequence: stops its solver thread
+    exports_ = nullptr;
     view_->clear();
     run_->discard(); // stops the solver and joins its thread before the window goes
     e->accept();
@@ -398,30 +502,29 @@ void MainWindow::showError(const QString& title, const QString& message) {
 // ---------------------------------------------------------------------------------------------
 // Files.
 
-// A new or opened scene replaces the document only: the run (and its results) stays until the
-// next Run or Reset, which ask about it.
+// A new or opened scene replaces the document and ends the run shown (onDocumentReplaced), after
+// asking about unsaved edits and unexported results.
 void MainWindow::newScene(int typeIndex) {
-    if (!okToDiscardEdits()) return;
+    if (!okToDiscardEdits() || !okToDiscardResults(tr("New scene"))) return;
     doc_->reset(sceneTypes()[typeIndex].defaultDocument());
 }
 
 bool MainWindow::openScene(const QString& path) {
-    if (!okToDiscardEdits()) return false;
+    if (!okToDiscardEdits() || !okToDiscardResults(tr("Open a scene"))) return false;
     QString error;
     if (!doc_->load(path, &error)) {
         showError(tr("Cannot open the scene"), error);
         return false;
     }
     addRecentFile(path);
-    statusBar()->showMessage(doc_->isValid() ? tr("Opened %1").arg(path)
-                                             : tr("Opened %1; it has problems: %2")
-                                                   .arg(path, doc_->errorMessage()));
+    statusBar()->showMessage(
+        doc_->isValid() ? tr("Opened %1").arg(path)
+                        : tr("Opened %1; it has problems: %2").arg(path, doc_->errorMessage()));
     return true;
 }
 
 void MainWindow::openDialog() {
-    const QString path =
-        QFileDialog::getOpenFileName(this, tr("Open scene"), lastDirectory(), tr(kSceneFilter));
+    const QString path = askOpenFile(this, tr("Open scene"), tr(kSceneFilter));
     if (!path.isEmpty()) openScene(path);
 }
 
@@ -442,9 +545,9 @@ bool MainWindow::save() {
 }
 
 bool MainWindow::saveAsDialog() {
-    // The dialog asks before replacing an existing file.
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save scene"), lastDirectory(),
-                                                      tr(kSceneFilter));
+    // The dialog adds .json and asks before replacing an existing file.
+    const QString path =
+        askSaveFile(this, FileKind::Scene, tr("Save scene"), tr(kSceneFilter), "json");
     return !path.isEmpty() && saveScene(path);
 }
 
@@ -456,7 +559,7 @@ void MainWindow::addRecentFile(const QString& path) {
     files.prepend(absolute);
     while (files.size() > kMaxRecentFiles) files.removeLast();
     settings.setValue("recentFiles", files);
-    settings.setValue("lastDirectory", QFileInfo(absolute).absolutePath());
+    rememberDirectory(FileKind::Scene, absolute);
     updateRecentMenu();
 }
 
@@ -469,8 +572,6 @@ void MainWindow::updateRecentMenu() {
             ->setToolTip(f);
     recentMenu_->setEnabled(!files.isEmpty());
 }
-
-QString MainWindow::lastDirectory() const { return QSettings().value("lastDirectory").toString(); }
 
 void MainWindow::updateTitle() {
     setWindowTitle(QString("%1[*] - MCA Studio").arg(doc_->displayName()));
@@ -493,166 +594,26 @@ void MainWindow::writeSettings() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Exports.
+// Exports (ExportCommands).
 
 bool MainWindow::exportImage(const QString& path, QSize size, QString* error) {
-    const Snapshot* s = run_->snapshot();
-    if (!s) {
-        if (error) *error = tr("nothing to export: no run has produced a snapshot");
-        return false;
-    }
-    if (!exporter_) exporter_ = std::make_unique<OffscreenRenderer>();
-    exporter_->setOverlays(view_->arrowsShown(), view_->cracksShown());
-    const QImage image = exporter_->render(*s, view_->field(), view_->range(), size);
-    // Replacing a file was confirmed by the save dialog (or is the caller's decision).
-    return writePngAtomically(image, path, true, error);
+    return exports_->image(path, size, error);
 }
-
 bool MainWindow::exportSeriesCsv(const QString& path, QString* error) {
-    if (!writeSeriesCsv(run_->history(), path, error)) return false;
-    if (isFinal(run_->state())) resultsSaved_ = true; // the whole run is in the file
-    return true;
+    return exports_->seriesCsv(path, error);
 }
-
 bool MainWindow::exportFieldCsv(const QString& path, QString* error) {
-    const Snapshot* s = run_->snapshot();
-    if (!s) {
-        if (error) *error = tr("nothing to export: no run has produced a snapshot");
-        return false;
-    }
-    return writeFieldCsv(*s, path, error);
+    return exports_->fieldCsv(path, error);
 }
-
-std::optional<QSize> MainWindow::askImageSize(const QString& failure) {
-    bool ok = false;
-    const QString text = QInputDialog::getText(this, tr("Image size"),
-                                               tr("Width x height in pixels:"), QLineEdit::Normal,
-                                               exportSize_, &ok);
-    if (!ok) return std::nullopt;
-    QString error;
-    const auto size = parseImageSize(text, &error);
-    if (!size) {
-        showError(failure, error);
-        return std::nullopt;
-    }
-    exportSize_ = text;
-    return size;
-}
-
-void MainWindow::exportImageDialog() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export image"), lastDirectory(),
-                                                      tr("PNG images (*.png)"));
-    if (path.isEmpty()) return;
-    const auto size = askImageSize(tr("Cannot export the image"));
-    if (!size) return;
-    QString error;
-    if (!exportImage(path, *size, &error)) return showError(tr("Cannot export the image"), error);
-    statusBar()->showMessage(tr("Wrote %1").arg(path));
-}
-
 bool MainWindow::exportSequence(const QString& dir, double every, QSize size, bool overwrite,
                                 QString* error) {
-    if (sequence_ && sequence_->running()) {
-        if (error) *error = tr("an image sequence is being exported already");
-        return false;
-    }
-    if (!doc_->isValid()) {
-        if (error) *error = doc_->errorMessage();
-        return false;
-    }
-    SequenceOptions o;
-    o.dir = dir;
-    o.every = every;
-    o.field = view_->field();
-    o.range = view_->range();
-    o.size = size;
-    o.overwrite = overwrite;
-    o.arrows = view_->arrowsShown();
-    o.cracks = view_->cracksShown();
-    o.niceness = solverNiceness_;
-    o.threads = solverThreads();
-    sequence_.reset(); // a finished one
-    auto job = std::make_unique<SequenceExporter>(*doc_->scene(), o);
-    if (!job->start(error)) return false;
-    sequence_ = std::move(job);
-    auto* progress = new QProgressDialog(tr("Exporting the image sequence to %1...").arg(dir),
-                                         tr("Cancel"), 0, sequence_->framesTotal(), this);
-    progress->setObjectName("sequenceProgress");
-    progress->setWindowTitle(tr("Export image sequence"));
-    progress->setWindowModality(Qt::NonModal);
-    progress->setAutoClose(false);
-    progress->setAutoReset(false);
-    progress->setMinimumDuration(0);
-    progress->setAttribute(Qt::WA_DeleteOnClose);
-    SequenceExporter* seq = sequence_.get();
-    connect(progress, &QProgressDialog::canceled, seq, &SequenceExporter::cancel);
-    connect(seq, &SequenceExporter::progress, progress, [progress](int written, int total) {
-        progress->setMaximum(total);
-        progress->setValue(written);
-    });
-    connect(seq, &SequenceExporter::finished, progress,
-            [this, progress, dir, seq](SequenceExporter::Outcome outcome, const QString& message) {
-                progress->close();
-                const QString done = tr("Wrote %1 frames to %2").arg(seq->framesWritten()).arg(dir);
-                switch (outcome) {
-                case SequenceExporter::Outcome::Written: statusBar()->showMessage(done); break;
-                case SequenceExporter::Outcome::Cancelled:
-                    statusBar()->showMessage(tr("Image sequence cancelled: %1").arg(message));
-                    break;
-                case SequenceExporter::Outcome::Unstable:
-                    statusBar()->showMessage(done + tr("; the run became unstable"));
-                    showError(tr("The run became unstable"), message);
-                    break;
-                case SequenceExporter::Outcome::Failed:
-                    showError(tr("Cannot export the image sequence"), message);
-                    break;
-                }
-            });
-    progress->show();
-    return true;
+    return exports_->sequence(dir, every, size, overwrite, error);
 }
-
-void MainWindow::exportSequenceDialog() {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Export image sequence into"),
-                                                          lastDirectory());
-    if (dir.isEmpty()) return;
-    const double end = doc_->isValid() ? doc_->scene()->solver.endTime : 0.0;
-    bool ok = false;
-    const double everyUs = QInputDialog::getDouble(
-        this, tr("Image sequence"), tr("Simulated time between frames, \u00b5s:"),
-        end > 0 ? end * 1e6 / 20 : 1.0, 1e-6, std::max(end * 1e6, 1e-6), 6, &ok);
-    if (!ok) return;
-    const auto size = askImageSize(tr("Cannot export the image sequence"));
-    if (!size) return;
-    bool overwrite = false;
-    if (!QDir(dir).isEmpty()) {
-        if (asker_(tr("Export image sequence"),
-                   tr("%1 is not empty. Replace the frames in it?").arg(dir),
-                   QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Cancel) != QMessageBox::Yes)
-            return;
-        overwrite = true;
-    }
-    QString error;
-    if (!exportSequence(dir, everyUs * 1e-6, *size, overwrite, &error))
-        showError(tr("Cannot export the image sequence"), error);
+SequenceExporter* MainWindow::sequenceExporter() const {
+    return exports_->sequenceExporter();
 }
-
-void MainWindow::exportSeriesDialog() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export time series"),
-                                                      lastDirectory(), tr("CSV files (*.csv)"));
-    QString error;
-    if (path.isEmpty()) return;
-    if (!exportSeriesCsv(path, &error)) return showError(tr("Cannot export"), error);
-    statusBar()->showMessage(tr("Wrote %1").arg(path));
-}
-
-void MainWindow::exportFieldDialog() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export field snapshot"),
-                                                      lastDirectory(), tr("CSV files (*.csv)"));
-    QString error;
-    if (path.isEmpty()) return;
-    if (!exportFieldCsv(path, &error)) return showError(tr("Cannot export"), error);
-    statusBar()->showMessage(tr("Wrote %1").arg(path));
+const OffscreenRenderer* MainWindow::imageExporter() const {
+    return exports_->imageRenderer();
 }
 
 } // namespace mca::ui

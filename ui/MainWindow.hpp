@@ -1,8 +1,10 @@
 // MainWindow: MCA Studio's window. It wires the scene document and its editors, the run
-// controller, the live view and the live plot, and owns the file and export commands.
+// controller, the live view, the live plot and the results panel, the exports (ExportCommands)
+// and the Help menu (HelpMenu), and owns the file commands.
 //
 // Layout: the live view in the centre; the scene panel and the material editor in a dock on the
-// left; the live plot in a dock at the bottom; the run controls and progress in a tool bar.
+// left; the live plot and the results panel in docks at the bottom; the run controls and progress
+// in a tool bar.
 // Layout, geometry, the colouring field and the recent files persist in QSettings.
 //
 // Before a run (and after Reset) the view previews the scene with its drag handles; a finished
@@ -14,9 +16,9 @@
 //
 // Questions that guard the user's work: before discarding unsaved scene edits (new, open, close)
 // and before discarding the results of a run whose time series has not been exported (run again,
-// reset, close; a new or opened scene leaves the run alone). They go through an Asker, which tests replace; the dialog-driven
-// commands use file dialogs that ask before replacing a file. Closing during a run stops the
-// solver thread and joins it before the window goes.
+// reset, close; a new or opened scene leaves the run alone). They go through an Asker, which tests
+// replace; the dialog-driven commands use file dialogs that ask before replacing a file. Closing
+// during a run stops the solver thread and joins it before the window goes.
 #pragma once
 
 #include "mca/Snapshot.hpp"
@@ -40,8 +42,10 @@ class RunController;
 class RunPanel;
 class ViewPanel;
 class LivePlot;
+class ResultsPanel;
 class OffscreenRenderer;
 class SequenceExporter;
+class ExportCommands;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -72,9 +76,11 @@ public:
     bool exportSequence(const QString& dir, double every, QSize size, bool overwrite = false,
                         QString* error = nullptr);
     // The sequence export in progress or last finished (null before the first).
-    SequenceExporter* sequenceExporter() const { return sequence_.get(); }
+    SequenceExporter* sequenceExporter() const;
 
     bool hasUnsavedResults() const;
+    // The scene has been edited since the run shown started (the view says so).
+    bool resultsOutOfDate() const;
 
     // Scene-setup mode (no run): the view previews the scene's lattice, built on the GUI thread
     // shortly after each edit (scenes estimated above kMaxPreviewAutomata show only the outlines),
@@ -105,11 +111,13 @@ public:
     MaterialEditor* materialEditor() const { return materialEditor_; }
     RunPanel* runPanel() const { return runPanel_; }
     LivePlot* livePlot() const { return plot_; }
+    ResultsPanel* resultsPanel() const { return results_; }
     // The renderer of the last image export (null before the first), to locate what it drew.
-    const OffscreenRenderer* imageExporter() const { return exporter_.get(); }
+    const OffscreenRenderer* imageExporter() const;
     // The window's actions by object name: "run", "pause", "resume", "step", "stop", "reset",
-    // "new", "open", "save", "saveAs", "exportImage", "exportSequence", "exportSeries", "exportField",
-    // "undo", "redo".
+    // "fit", "new", "open", "save", "saveAs", "exportImage", "exportSequence", "exportSeries",
+    // "exportField", "exportPlotPng", "exportPlotCsv", "undo", "redo", "userGuide", "shortcuts",
+    // "about".
     QAction* action(const QString& name) const;
 
     using Asker = std::function<QMessageBox::StandardButton(
@@ -127,18 +135,15 @@ private:
     void schedulePreview();
     void onSnapshot();
     void onRunEnded(RunState state, const QString& message);
+    void onDocumentReplaced();
+    void discardRun();
+    void updateOutOfDate();
     void updateActions();
     void updateTitle();
     void newScene(int typeIndex);
     void openDialog();
     bool save();
     bool saveAsDialog();
-    void exportImageDialog();
-    // Asks for WIDTHxHEIGHT (remembered); an invalid answer shows `failure` with the reason.
-    std::optional<QSize> askImageSize(const QString& failure);
-    void exportSeriesDialog();
-    void exportFieldDialog();
-    void exportSequenceDialog();
     // True when it is fine to throw away the scene edits / the run's results.
     bool okToDiscardEdits();
     bool okToDiscardResults(const QString& what);
@@ -146,7 +151,6 @@ private:
     void updateRecentMenu();
     void readSettings();
     void writeSettings();
-    QString lastDirectory() const;
     void showError(const QString& title, const QString& message);
 
     SceneDocument* doc_ = nullptr;
@@ -156,13 +160,13 @@ private:
     RunPanel* runPanel_ = nullptr;
     ViewPanel* view_ = nullptr;
     LivePlot* plot_ = nullptr;
+    ResultsPanel* results_ = nullptr;
     QMenu* recentMenu_ = nullptr;
-    std::unique_ptr<OffscreenRenderer> exporter_;
-    std::unique_ptr<SequenceExporter> sequence_;
+    ExportCommands* exports_ = nullptr;
     Asker asker_;
     int solverNiceness_ = kSolverNiceness;
     bool resultsSaved_ = true; // the current run's series has been exported after it ended
-    QString exportSize_ = "1920x1080";
+    std::string runSceneText_; // the resolved scene of the run shown (sceneToJson)
     std::unique_ptr<Snapshot> preview_;
     bool previewShown_ = false;
     QString previewText_;

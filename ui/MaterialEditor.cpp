@@ -19,8 +19,8 @@
 #include <QLineSeries>
 #include <QPushButton>
 #include <QSignalBlocker>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 
 #include <cmath>
 
@@ -40,8 +40,8 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
     connect(name_, &QComboBox::activated, this, [this] {
         // Picking the scene's own material keeps following it; another one stops following.
         const Json field = doc_->value(materialFieldPath(*doc_));
-        followScene_ = field.is_string() && QString::fromStdString(field.get<std::string>()) ==
-                                                name_->currentText();
+        followScene_ = field.is_string() &&
+                       QString::fromStdString(field.get<std::string>()) == name_->currentText();
         refresh();
     });
     form->addRow(tr("Material"), name_);
@@ -140,7 +140,9 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
     refresh();
 }
 
-QString MaterialEditor::materialName() const { return name_->currentText(); }
+QString MaterialEditor::materialName() const {
+    return name_->currentText();
+}
 
 QString MaterialEditor::keyPath(const QString& key) const {
     return "materials." + materialName() + "." + key;
@@ -202,9 +204,12 @@ void MaterialEditor::refresh() {
     for (Row& row : rows_) {
         const Json own = doc_->value(keyPath(row.spec.path));
         QString text;
-        if (!own.is_null()) text = fieldText(row.spec, own);
-        else if (row.spec.path == "scatter.distribution") text = scatterDistribution();
-        else if (row.spec.path == "scatter.width") text = fieldText(row.spec, Json(scatterWidth()));
+        if (!own.is_null())
+            text = fieldText(row.spec, own);
+        else if (row.spec.path == "scatter.distribution")
+            text = scatterDistribution();
+        else if (row.spec.path == "scatter.width")
+            text = fieldText(row.spec, Json(scatterWidth()));
         else if (const double v = resolvedValue(row.spec.path); std::isfinite(v))
             text = fieldText(row.spec, Json(v));
         if (parseFieldText(row.spec, row.edit->text()) != parseFieldText(row.spec, text))
@@ -213,7 +218,9 @@ void MaterialEditor::refresh() {
         QFont f = row.edit->font();
         f.setBold(!own.is_null());
         row.edit->setFont(f);
-        const QString message = doc_->fieldError(keyPath(row.spec.path));
+        FieldSpec full = row.spec;
+        full.path = keyPath(row.spec.path);
+        const QString message = displayMessage(full, doc_->fieldError(full.path));
         row.error->setText(message);
         row.error->setVisible(!message.isEmpty());
         markInvalid(row.edit, !message.isEmpty());
@@ -227,8 +234,12 @@ void MaterialEditor::refresh() {
     updateScatterChart();
 }
 
-QList<QPointF> MaterialEditor::linearCurve() const { return linear_->points(); }
-QList<QPointF> MaterialEditor::scatterDensity() const { return density_->points(); }
+QList<QPointF> MaterialEditor::linearCurve() const {
+    return linear_->points();
+}
+QList<QPointF> MaterialEditor::scatterDensity() const {
+    return density_->points();
+}
 
 // docs/formulation.md 4.3's distributions of xi, as drawn by the scene builder: uniform on
 // [1 - w, 1 + w], normal with mean 1 and standard deviation w, Weibull of modulus m = w scaled to
@@ -241,7 +252,9 @@ void MaterialEditor::updateScatterChart() {
     auto pdf = [&](double x) {
         if (kind == "uniform") return (w > 0 && std::abs(x - 1.0) <= w) ? 0.5 / w : 0.0;
         if (kind == "normal")
-            return w > 0 ? std::exp(-0.5 * (x - 1.0) * (x - 1.0) / (w * w)) / (w * std::sqrt(2.0 * M_PI)) : 0.0;
+            return w > 0 ? std::exp(-0.5 * (x - 1.0) * (x - 1.0) / (w * w)) /
+                               (w * std::sqrt(2.0 * M_PI))
+                         : 0.0;
         if (kind == "weibull") {
             if (!(w >= 1.0) || x <= 0.0) return 0.0;
             const double lambda = 1.0 / std::tgamma(1.0 + 1.0 / w);
@@ -264,12 +277,15 @@ void MaterialEditor::updateScatterChart() {
     density_->replace(pts);
     scatterY_->setRange(0.0, top * 1.05);
 }
-QList<QPointF> MaterialEditor::adiabatCurve() const { return adiabat_->points(); }
+QList<QPointF> MaterialEditor::adiabatCurve() const {
+    return adiabat_->points();
+}
 
 void MaterialEditor::updateChart() {
     const double rho = resolvedValue("density"), c0 = resolvedValue("c0"), b = resolvedValue("b");
     QList<QPointF> lin, adi;
-    if (std::isfinite(rho) && std::isfinite(c0) && std::isfinite(b) && rho > 0 && c0 > 0 && b >= 0) {
+    if (std::isfinite(rho) && std::isfinite(c0) && std::isfinite(b) && rho > 0 && c0 > 0 &&
+        b >= 0) {
         const Json ratioJson = doc_->value("solver.capped_tangent_ratio");
         const double ratio = ratioJson.is_number() ? ratioJson.get<double>() : 30.0;
         const double K = rho * c0 * c0;

@@ -33,19 +33,22 @@ OffscreenRenderer::~OffscreenRenderer() {
     d_->window->Finalize();
 }
 
-const AutomataLayer& OffscreenRenderer::layer() const { return *d_->layer; }
+const AutomataLayer& OffscreenRenderer::layer() const {
+    return *d_->layer;
+}
 
 void OffscreenRenderer::setOverlays(bool arrows, bool cracks) {
     d_->layer->setShowArrows(arrows);
     d_->layer->setShowCracks(cracks);
 }
 
-QImage OffscreenRenderer::render(const Snapshot& s, Field f, const ColourRange& range, QSize size) {
+QImage OffscreenRenderer::render(const Snapshot& s, Field f, const ColourRange& range, QSize size,
+                                 bool fit) {
     const int w = std::max(1, size.width()), h = std::max(1, size.height());
     d_->size = QSize(w, h);
     d_->window->SetSize(w, h);
     d_->layer->setSnapshot(s, f, range);
-    d_->layer->fitCamera(w, h);
+    if (fit) d_->layer->fitCamera(w, h);
     d_->layer->updateAnnotations(w, h);
     d_->window->Render();
 
@@ -75,7 +78,8 @@ bool writePngAtomically(const QImage& image, const QString& path, bool overwrite
     };
     if (QFileInfo::exists(path) && !overwrite)
         return fail(QString("%1: already exists; pass --overwrite to replace it, or choose "
-                            "another name").arg(path));
+                            "another name")
+                        .arg(path));
     QSaveFile file(path);
     if (!file.open(QIODevice::WriteOnly))
         return fail(QString("%1: cannot write: %2").arg(path, file.errorString()));

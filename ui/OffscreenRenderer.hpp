@@ -1,9 +1,10 @@
 // OffscreenRenderer: a Snapshot rendered into a picture of a chosen size, off the screen.
 //
-// It has its own offscreen vtkRenderWindow (SetOffScreenRendering) with its own AutomataLayer, so an
-// export at 3000x2000 never disturbs the live view and never goes through vtkWindowToImageFilter's
-// scale factor (broken on the generic window, docs/architecture.md traps). Debian's VTK needs an X
-// display for this (Xvfb is enough): check haveXDisplay() first, VTK aborts without one.
+// It has its own offscreen vtkRenderWindow (SetOffScreenRendering) with its own AutomataLayer, so
+// an export at 3000x2000 never disturbs the live view and never goes through
+// vtkWindowToImageFilter's scale factor (broken on the generic window, docs/architecture.md traps).
+// Debian's VTK needs an X display for this (Xvfb is enough): check haveXDisplay() first, VTK aborts
+// without one.
 //
 // The picture is deep-copied out of VTK, mirrored to top-row-first, in an opaque RGB format (VTK's
 // background alpha is 0).
@@ -28,7 +29,9 @@ public:
     OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
     // Renders `s` coloured by `f`, fitted to the picture, with scalar bar, time and scale bar.
-    QImage render(const Snapshot& s, Field f, const ColourRange& range, QSize size);
+    // `fit` false keeps the camera of the previous render (an image sequence's frames).
+    QImage render(const Snapshot& s, Field f, const ColourRange& range, QSize size,
+                  bool fit = true);
 
     // The overlays (AutomataLayer::setShowArrows, setShowCracks) of the next renders.
     void setOverlays(bool arrows, bool cracks);

@@ -13,7 +13,9 @@ namespace mca::ui {
 
 namespace {
 
-QStringList segments(const QString& path) { return path.split('.', Qt::SkipEmptyParts); }
+QStringList segments(const QString& path) {
+    return path.split('.', Qt::SkipEmptyParts);
+}
 
 // A segment of digits indexes an array ("penetration.plates.0.thickness"), as in SceneIO's paths.
 bool isIndex(const QString& seg, std::size_t* index) {
@@ -64,8 +66,10 @@ void assign(Json& doc, const QString& path, const Json& value) {
         return;
     }
     if (!node->is_object()) *node = Json::object();
-    if (value.is_null()) node->erase(segs.back().toStdString());
-    else (*node)[segs.back().toStdString()] = value;
+    if (value.is_null())
+        node->erase(segs.back().toStdString());
+    else
+        (*node)[segs.back().toStdString()] = value;
 }
 
 class SetFieldCommand : public QUndoCommand {
@@ -110,6 +114,7 @@ void SceneDocument::reset(const Json& doc, const QString& filePath) {
     revalidate();
     undo_.setClean();
     emit filePathChanged(filePath_);
+    emit replaced();
     emit changed();
 }
 

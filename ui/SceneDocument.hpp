@@ -73,7 +73,8 @@ public:
     QString fieldError(const QString& path) const;
 
 signals:
-    void changed();              // any change of content (edit, undo, redo, reset)
+    void changed();  // any change of content (edit, undo, redo, reset)
+    void replaced(); // reset(): another document (new, opened), before changed()
     void validityChanged(bool valid);
     void filePathChanged(const QString& path);
 

@@ -5,12 +5,12 @@
 
 #include <QComboBox>
 #include <QFormLayout>
-#include <QLabel>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
-#include <QToolButton>
 #include <QSignalBlocker>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 namespace mca::ui {
@@ -125,7 +125,8 @@ void ScenePanel::rebuild() {
                 auto* remove = new QToolButton(head);
                 remove->setText(tr("Remove"));
                 remove->setObjectName(QString("removeItem:%1").arg(item));
-                remove->setToolTip(tr("Remove %1 from the scene").arg(type.list.itemTitle.arg(item + 1)));
+                remove->setToolTip(
+                    tr("Remove %1 from the scene").arg(type.list.itemTitle.arg(item + 1)));
                 remove->setEnabled(items > type.list.minItems);
                 connect(remove, &QToolButton::clicked, this,
                         [this, item] { doc_->removeListItem(item); });
@@ -164,8 +165,10 @@ void ScenePanel::rebuild() {
 void ScenePanel::commit(const Row& row) {
     if (refreshing_) return;
     QString text;
-    if (auto* box = qobject_cast<QComboBox*>(row.editor)) text = box->currentText();
-    else if (auto* edit = qobject_cast<QLineEdit*>(row.editor)) text = edit->text();
+    if (auto* box = qobject_cast<QComboBox*>(row.editor))
+        text = box->currentText();
+    else if (auto* edit = qobject_cast<QLineEdit*>(row.editor))
+        text = edit->text();
     doc_->setValue(row.spec.path, parseFieldText(row.spec, text), tr("Set %1").arg(row.spec.label));
 }
 
@@ -175,7 +178,8 @@ void ScenePanel::refresh() {
     for (Row& row : rows_) {
         const Json v = doc_->value(row.spec.path);
         // A choice the file leaves out shows the default the scene runs with.
-        const QString text = fieldText(row.spec, v.is_null() ? doc_->effectiveValue(row.spec.path) : v);
+        const QString text =
+            fieldText(row.spec, v.is_null() ? doc_->effectiveValue(row.spec.path) : v);
         if (auto* box = qobject_cast<QComboBox*>(row.editor)) {
             const QSignalBlocker block(box);
             if (row.spec.kind == FieldSpec::Kind::Material) {
@@ -192,7 +196,7 @@ void ScenePanel::refresh() {
             // Keep what the user typed when it reads as the same value (e.g. "0.50").
             if (parseFieldText(row.spec, edit->text()) != v) edit->setText(text);
         }
-        const QString message = doc_->fieldError(row.spec.path);
+        const QString message = displayMessage(row.spec, doc_->fieldError(row.spec.path));
         row.error->setText(message);
         row.error->setVisible(!message.isEmpty());
         markInvalid(row.editor, !message.isEmpty());

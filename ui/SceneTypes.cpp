@@ -5,6 +5,8 @@
 
 #include "mca/SceneKind.hpp"
 
+#include <QRegularExpression>
+
 #include <cmath>
 
 namespace mca::ui {
@@ -13,14 +15,18 @@ namespace {
 
 QList<SceneTypeUi> makeTypes() {
     using K = FieldSpec::Kind;
-    const PlotSpec energies{"Energies", "time_s",
-                            {"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
-                             "boundary_work_J"},
-                            "Time (\u00b5s)", "Energy (J)", 1e6, 1.0};
+    // The 2D scenes are plane strain: their energies are per metre of depth.
+    const QStringList energyColumns{"kinetic_energy_J", "elastic_energy_J", "dissipated_energy_J",
+                                    "boundary_work_J"};
+    const QStringList energyNames{"Kinetic", "Elastic", "Dissipated", "Work done by the boundary"};
+    const PlotSpec chainEnergies{"Energies",    "time_s", energyColumns, "Time (\u00b5s)",
+                                 "Energy (MJ)", 1e6,      1e-6,          energyNames};
+    const PlotSpec energies{
+        "Energies", "time_s", energyColumns, "Time (\u00b5s)", "Energy per metre of depth (MJ/m)",
+        1e6,        1e-6,     energyNames};
     const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {}};
     const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {}};
-    const FieldSpec response{"solver.response", "Response law", K::Choice, "", 1.0,
-                             {}};
+    const FieldSpec response{"solver.response", "Response law", K::Choice, "", 1.0, {}};
 
     SceneTypeUi chain;
     chain.type = "chain";
@@ -31,12 +37,20 @@ QList<SceneTypeUi> makeTypes() {
         {"chain.material", "Material", K::Material, "", 1.0, {}},
         {"chain.driven_velocity", "Driven velocity", K::Number, "m/s", 1.0, {}},
         {"chain.right_end", "Right end", K::Choice, "", 1.0, {}},
-        size, endTime, response,
+        size,
+        endTime,
+        response,
     };
     chain.plots = {
-        {"Driven-end stress vs deformation", "deformation", {"driven_end_compressive_stress_Pa"},
-         "Deformation (%)", "Stress (MPa)", 100.0, 1e-6},
-        energies,
+        {"Driven-end stress vs deformation",
+         "deformation",
+         {"driven_end_compressive_stress_Pa"},
+         "Deformation (%)",
+         "Stress (MPa)",
+         100.0,
+         1e-6,
+         {"Compressive stress at the driven end"}},
+        chainEnergies,
     };
 
     SceneTypeUi compression;
@@ -50,13 +64,21 @@ QList<SceneTypeUi> makeTypes() {
         {"compression.velocity", "Velocity", K::Number, "m/s", 1.0, {}},
         {"compression.loading", "Loading", K::Choice, "", 1.0, {}},
         {"compression.sides", "Sides", K::Choice, "", 1.0, {}},
-        size, endTime, response,
+        size,
+        endTime,
+        response,
         {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}},
         {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}},
     };
     compression.plots = {
-        {"Driven-end stress vs deformation", "deformation", {"driven_end_compressive_stress_Pa",
-         "driven_end_shear_stress_Pa"}, "Deformation (%)", "Stress (MPa)", 100.0, 1e-6},
+        {"Driven-end stress vs deformation",
+         "deformation",
+         {"driven_end_compressive_stress_Pa", "driven_end_shear_stress_Pa"},
+         "Deformation (%)",
+         "Stress (MPa)",
+         100.0,
+         1e-6,
+         {"Compressive stress", "Shear stress"}},
         energies,
     };
 
@@ -79,16 +101,36 @@ QList<SceneTypeUi> makeTypes() {
         {"penetration.rod.velocity", "Rod velocity", K::Number, "m/s", 1.0, {}},
         {"penetration.rod.length", "Rod length", K::Number, "mm", 1e3, {}},
         {"penetration.rod.width", "Rod width", K::Number, "mm", 1e3, {}},
-        {"penetration.rod.standoff", "Rod stand-off", K::Number, "mm", 1e3, {},
+        {"penetration.rod.standoff",
+         "Rod stand-off",
+         K::Number,
+         "mm",
+         1e3,
+         {},
          "Gap between the rod's nose and the first plate at t = 0 (drag the rod in the view)."},
         {"penetration.rod.obliquity", "Obliquity", K::Number, "\u00b0", 1.0, {}},
         {"penetration.rod.material", "Rod material", K::Material, "", 1.0, {}},
-        size, endTime, response,
+        size,
+        endTime,
+        response,
     };
     penetration.plots = {
-        {"Rod velocity", "time_s", {"rod_velocity_m_s"}, "Time (\u00b5s)", "Velocity (m/s)", 1e6, 1.0},
-        {"Rod length and depth", "time_s", {"rod_length_m", "penetration_depth_m"},
-         "Time (\u00b5s)", "Length (mm)", 1e6, 1e3},
+        {"Rod velocity",
+         "time_s",
+         {"rod_velocity_m_s"},
+         "Time (\u00b5s)",
+         "Velocity (m/s)",
+         1e6,
+         1.0,
+         {"Rod velocity"}},
+        {"Rod length and depth",
+         "time_s",
+         {"rod_length_m", "penetration_depth_m"},
+         "Time (\u00b5s)",
+         "Length (mm)",
+         1e6,
+         1e3,
+         {"Rod length", "Penetration depth"}},
         energies,
     };
     return {chain, compression, penetration};
@@ -128,11 +170,21 @@ QList<FieldSpec> makeMaterialFields() {
         {"tensile_strength", "Tensile strength", K::Number, "GPa", 1e-9, {}},
         {"failure_strain", "Failure strain", K::Number, "", 1.0, {}},
         {"compressive_strength", "Compressive strength", K::Number, "GPa", 1e-9, {}},
-        {"scatter.distribution", "Scatter", K::Choice, "", 1.0, {"none", "uniform", "normal", "weibull"},
+        {"scatter.distribution",
+         "Scatter",
+         K::Choice,
+         "",
+         1.0,
+         {"none", "uniform", "normal", "weibull"},
          "Strength scatter: each automaton draws a multiplier xi of its yield stress and fracture "
          "thresholds (none, uniform on 1 +- w, normal with CV w, Weibull of modulus w, mean 1); "
          "drawn from the scene's solver.seed."},
-        {"scatter.width", "Scatter width w", K::Number, "", 1.0, {},
+        {"scatter.width",
+         "Scatter width w",
+         K::Number,
+         "",
+         1.0,
+         {},
          "Uniform: half-width; normal: coefficient of variation; Weibull: the modulus m."},
     };
 }
@@ -206,6 +258,53 @@ Json parseFieldText(const FieldSpec& spec, const QString& text) {
     if (spec.kind == FieldSpec::Kind::Integer && si == std::floor(si) && std::abs(si) < 9e15)
         return static_cast<long long>(si);
     return si;
+}
+
+QString displayMessage(const FieldSpec& spec, const QString& message) {
+    if (spec.perSi == 1.0 || spec.unit.isEmpty() || message.isEmpty()) return message;
+    const auto shown = [&spec](const QString& si) {
+        bool ok = false;
+        const double v = si.toDouble(&ok);
+        return ok ? QString::number(v * spec.perSi, 'g', 10) : si;
+    };
+    static const QRegularExpression number(
+        R"((?<![\w.])-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w.]))");
+    QString text = message;
+    const QString head = spec.path + " = ";
+    bool named = false;
+    // "[file: ]path = value: ..." -> "[file: ]Label = value unit: ..."
+    const qsizetype at = text.indexOf(head);
+    if (at == 0 || (at > 1 && text.mid(at - 2, 2) == ": ")) {
+        const qsizetype from = at + head.size();
+        const qsizetype colon = text.indexOf(':', from);
+        if (colon > 0) {
+            const QString value = text.mid(from, colon - from);
+            const auto n = number.match(value);
+            if (n.hasMatch() && n.capturedLength() == value.size()) {
+                text = text.left(at) + spec.label + " = " + shown(value) + " " + spec.unit +
+                       text.mid(colon);
+                named = true;
+            }
+        }
+    }
+    // "allowed A <= name <= B m": the bounds in the display unit.
+    static const QRegularExpression allowed(R"(allowed ([^;]*?) (m|s|Pa|m/s)(?=$|[;,. ]))");
+    const auto m = allowed.match(text);
+    if (m.hasMatch()) {
+        QString range = m.captured(1);
+        QString converted;
+        qsizetype last = 0;
+        for (auto it = number.globalMatch(range); it.hasNext();) {
+            const auto n = it.next();
+            converted += range.mid(last, n.capturedStart() - last) + shown(n.captured());
+            last = n.capturedEnd();
+        }
+        converted += range.mid(last);
+        text.replace(m.capturedStart(), m.capturedLength(),
+                     "allowed " + converted + " " + spec.unit);
+    }
+    if (named) text += " (" + spec.path + ")";
+    return text;
 }
 
 QString fieldText(const FieldSpec& spec, const Json& value) {

@@ -15,10 +15,10 @@
 
 #include <QList>
 
-#include <map>
-#include <string>
 #include <QString>
 #include <QStringList>
+#include <map>
+#include <string>
 
 namespace mca::ui {
 
@@ -32,10 +32,10 @@ struct FieldSpec {
         Boolean, // true or false
         Material // a material name: a preset or a key of the scene's "materials"
     };
-    QString path;    // "chain.driven_velocity"
-    QString label;   // "Driven velocity"
+    QString path;  // "chain.driven_velocity"
+    QString label; // "Driven velocity"
     Kind kind = Kind::Number;
-    QString unit;    // display unit, "" when dimensionless
+    QString unit; // display unit, "" when dimensionless
     double perSi = 1.0;
     QStringList choices{}; // empty: the core's schema table gives them (SceneKind.hpp)
     QString help{};        // tooltip: what the field means; empty: the core's schema table's
@@ -48,9 +48,9 @@ struct FieldSpec {
 // buttons to add and remove items. A field named in `notOnFirst` is not shown for item 0 (a first
 // plate's gap means nothing).
 struct ListSpec {
-    QString arrayPath;    // "penetration.plates"; empty: the scene type has no list
-    QString itemTitle;    // "Plate %1" (numbered from 1)
-    QString addLabel;     // "Add plate"
+    QString arrayPath; // "penetration.plates"; empty: the scene type has no list
+    QString itemTitle; // "Plate %1" (numbered from 1)
+    QString addLabel;  // "Add plate"
     QList<FieldSpec> fields;
     QStringList notOnFirst;
     int minItems = 1, maxItems = 20;
@@ -59,16 +59,17 @@ struct ListSpec {
 
 struct PlotSpec {
     QString title;
-    QString xColumn;            // a SeriesSampler column
+    QString xColumn; // a SeriesSampler column
     QStringList yColumns;
-    QString xLabel, yLabel;     // axis titles with their display units
+    QString xLabel, yLabel; // axis titles with their display units in parentheses
     double xPerSi = 1.0, yPerSi = 1.0;
+    QStringList yNames{}; // the curves' names in the legend, one per y column
 };
 
 struct SceneTypeUi {
-    QString type;         // the scene file's "type"
-    QString title;        // for menus
-    QString defaultScene; // file name of its default document in resources/scenes/ (embedded)
+    QString type;            // the scene file's "type"
+    QString title;           // for menus
+    QString defaultScene;    // file name of its default document in resources/scenes/ (embedded)
     QList<FieldSpec> fields; // the fields outside the list
     ListSpec list;           // shown before `fields`
     QList<PlotSpec> plots;
@@ -98,6 +99,12 @@ const QList<FieldSpec>& materialFieldSpecs();
 // Text <-> JSON value of a field, in its display unit: "0.5" (mm) -> 5e-4; "abc" -> "abc" (kept,
 // so the scene's own validation names it); "" -> null (the field is removed: default or missing).
 Json parseFieldText(const FieldSpec& spec, const QString& text);
+
+// SceneIO's message about a field, in the field's display unit: for a field shown in mm,
+// "penetration.plates.0.thickness = -0.005: out of range; allowed 1e-06 <= thickness <= 10 m"
+// reads "Thickness = -5 mm: out of range; allowed 0.001 <= thickness <= 10000 mm
+// (penetration.plates.0.thickness)". A field shown in SI units keeps the message as it is.
+QString displayMessage(const FieldSpec& spec, const QString& message);
 QString fieldText(const FieldSpec& spec, const Json& value);
 
 } // namespace mca::ui

@@ -10,6 +10,7 @@
 #include <QFile>
 #include <QFileInfo>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mca::ui {
@@ -41,13 +42,15 @@ bool SequenceExporter::prepareDir(const QString& dir, bool overwrite, QString* e
         return fail(QString("--export-sequence %1: exists and is not a folder").arg(dir));
     QDir d(dir);
     if (info.exists()) {
-        const QStringList entries = d.entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden);
+        const QStringList entries =
+            d.entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden);
         if (!entries.isEmpty() && !overwrite)
             return fail(QString("--export-sequence %1: the folder exists and is not empty; pass "
                                 "--overwrite to replace its frames, or choose another folder")
                             .arg(dir));
         for (const QString& f : d.entryList({"frame-*.png", "*.partial"}, QDir::Files))
-            if (!d.remove(f)) return fail(QString("%1: cannot remove the old frame %2").arg(dir, f));
+            if (!d.remove(f))
+                return fail(QString("%1: cannot remove the old frame %2").arg(dir, f));
         return true;
     }
     if (!QFileInfo(info.absolutePath()).isDir())
@@ -63,14 +66,17 @@ bool SequenceExporter::start(QString* error) {
     if (!(o_.every > 0.0) || !std::isfinite(o_.every) || o_.every > end) {
         if (error)
             *error = QString("--every %1: out of range; allowed 0 < T <= %2 s (the scene's "
-                             "solver.end_time)").arg(o_.every).arg(end);
+                             "solver.end_time)")
+                         .arg(o_.every)
+                         .arg(end);
         return false;
     }
     total_ = frameCount(end, o_.every);
     if (total_ > 100000) {
         if (error)
             *error = QString("--every %1: %2 frames; at most 100000 (choose a longer interval)")
-                         .arg(o_.every).arg(total_);
+                         .arg(o_.every)
+                         .arg(total_);
         return false;
     }
     if (!prepareDir(o_.dir, o_.overwrite, error)) return false;
@@ -84,7 +90,11 @@ bool SequenceExporter::start(QString* error) {
     renderer_ = std::make_unique<OffscreenRenderer>();
     renderer_->setOverlays(o_.arrows, o_.cracks);
     written_ = 0;
+    measured_ = 0;
+    ranged_ = false;
+    measuring_ = o_.range.automatic; // a first pass finds the range over the frames
     running_ = true;
+    ro_ = ro;
     runner_ = std::make_unique<SolverRunner>(scene_, ro);
     timer_.start();
     emit progress(0, total_);
@@ -93,18 +103,21 @@ bool SequenceExporter::start(QString* error) {
 
 void SequenceExporter::cancel() {
     if (!running_) return;
-    finish(Outcome::Cancelled, QString("cancelled after %1 of %2 frames").arg(written_).arg(total_));
+    finish(Outcome::Cancelled,
+           QString("cancelled after %1 of %2 frames").arg(written_).arg(total_));
 }
 
 void SequenceExporter::poll() {
     if (!running_ || !runner_) return;
     if (!runner_->takeNewest()) return;
     const Snapshot& s = runner_->snapshot();
-    if (s.state == RunState::Failed) return finish(Outcome::Failed, QString::fromStdString(s.message));
-    const double due = written_ * o_.every;
+    if (s.state == RunState::Failed)
+        return finish(Outcome::Failed, QString::fromStdString(s.message));
+    const double due = (measuring_ ? measured_ : written_) * o_.every;
     const bool final = isFinal(s.state);
     const bool ready = final || (s.state == RunState::Paused && s.time >= due * (1.0 - 1e-9));
     if (!ready) return;
+    if (measuring_) return measure(s, final);
     if (!writeFrame(s)) return;
     emit progress(written_, total_);
     if (s.state == RunState::Unstable)
@@ -117,8 +130,36 @@ void SequenceExporter::poll() {
     runner_->resume();
 }
 
+// The first pass: the field's range at the frames' times; at its end the second pass starts, with
+// that range fixed (the run is deterministic: it goes through the same states).
+void SequenceExporter::measure(const Snapshot& s, bool final) {
+    if (s.hasField(o_.field))
+        for (float v : s.field(o_.field)) {
+            if (!std::isfinite(v)) continue;
+            if (!ranged_) lo_ = hi_ = v;
+            ranged_ = true;
+            lo_ = std::min(lo_, static_cast<double>(v));
+            hi_ = std::max(hi_, static_cast<double>(v));
+        }
+    ++measured_;
+    if (!final && measured_ < total_) {
+        runner_->pauseAt(measured_ * o_.every);
+        runner_->resume();
+        return;
+    }
+    measuring_ = false;
+    if (ranged_ && hi_ > lo_) {
+        o_.range.automatic = false;
+        o_.range.min = lo_;
+        o_.range.max = hi_;
+    }
+    runner_.reset(); // joins the first pass's thread
+    runner_ = std::make_unique<SolverRunner>(scene_, ro_);
+}
+
 bool SequenceExporter::writeFrame(const Snapshot& s) {
-    const QImage image = renderer_->render(s, o_.field, o_.range, o_.size);
+    // One camera for the whole sequence: fitted to the first frame.
+    const QImage image = renderer_->render(s, o_.field, o_.range, o_.size, written_ == 0);
     const QString path = framePath(o_.dir, written_);
     const QString partial = path + ".partial";
     QFile f(partial);
@@ -174,7 +215,8 @@ int runSequenceExport(const SceneDesc& scene, const SequenceOptions& options, QT
         return 0;
     case SequenceExporter::Outcome::Unstable:
         err << "wrote " << job.framesWritten() << " frames to " << options.dir
-            << "; the last is the last state of the run\n" << job.message() << "\n";
+            << "; the last is the last state of the run\n"
+            << job.message() << "\n";
         return 3;
     case SequenceExporter::Outcome::Failed:
     case SequenceExporter::Outcome::Cancelled:

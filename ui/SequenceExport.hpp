@@ -10,6 +10,11 @@
 // unstable run ends the sequence with the picture of its last state (exit code 3 in the CLI);
 // cancel() stops it, keeping the frames written so far.
 //
+// The frames are one movie: one camera (fitted to the first frame, so the scale bar stays) and
+// one colour range: the options' fixed range, or, when it is automatic, the field's range over
+// all the frames' times, found by a first pass of the run (no pictures) before the second one
+// renders (the run is deterministic: both go through the same states).
+//
 // The folder must be new or empty; an existing non-empty one is refused unless `overwrite`, and
 // then its old frame-*.png (and *.partial) files are removed first so that no stale frame stays.
 #pragma once
@@ -18,6 +23,7 @@
 
 #include "mca/SceneDesc.hpp"
 #include "mca/Snapshot.hpp"
+#include "mca/SolverRunner.hpp"
 
 #include <QObject>
 #include <QSize>
@@ -37,7 +43,7 @@ class OffscreenRenderer;
 
 struct SequenceOptions {
     QString dir;
-    double every = 0.0;           // s between frames, > 0
+    double every = 0.0; // s between frames, > 0
     Field field = Field::Pressure;
     ColourRange range;
     QSize size{1280, 720};
@@ -79,14 +85,18 @@ signals:
 private:
     void poll();
     bool writeFrame(const Snapshot& s);
+    void measure(const Snapshot& s, bool final);
     void finish(Outcome o, const QString& message);
 
     SceneDesc scene_;
     SequenceOptions o_;
     std::unique_ptr<SolverRunner> runner_;
+    RunnerOptions ro_;
     std::unique_ptr<OffscreenRenderer> renderer_;
     QTimer timer_;
-    int total_ = 0, written_ = 0;
+    int total_ = 0, written_ = 0, measured_ = 0;
+    bool measuring_ = false, ranged_ = false;
+    double lo_ = 0.0, hi_ = 0.0; // the field's range over the frames (first pass)
     bool running_ = false;
     Outcome outcome_ = Outcome::Written;
     QString message_;

@@ -12,6 +12,7 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mca::ui {
@@ -88,6 +89,14 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     controls->addStretch(1);
     layout->addLayout(controls);
 
+    notice_ = new QLabel(this);
+    notice_->setObjectName("viewNotice");
+    notice_->setWordWrap(true);
+    notice_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    notice_->setStyleSheet("background: #fff3cd; color: #664d03; padding: 3px;");
+    notice_->hide();
+    layout->addWidget(notice_);
+
     view_ = new VtkView(this);
     view_->setObjectName("vtkView");
     layer_ = std::make_unique<AutomataLayer>(view_->renderer());
@@ -99,6 +108,9 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     readout_->setObjectName("hoverReadout");
     readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     readout_->setMinimumHeight(readout_->fontMetrics().height() + 4);
+    // Its text never widens the panel: a long line is cut (the whole line is the tooltip).
+    readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    readout_->setMinimumWidth(0);
     layout->addWidget(readout_);
 
     connect(view_, &VtkView::aboutToRender, this, [this](int w, int h) {
@@ -131,6 +143,53 @@ void ViewPanel::setCaption(const QString& caption) {
     view_->update();
 }
 
+void ViewPanel::resetRunRange() {
+    runValid_ = true;
+    runRanged_ = false;
+    runField_ = field_;
+}
+
+void ViewPanel::noteRunSnapshot(const Snapshot& s) {
+    if (!runValid_) return;
+    if (runField_ != field_ || !s.hasField(field_)) {
+        runValid_ = false; // a range over part of the run only is not the run's
+        return;
+    }
+    for (float v : s.field(field_)) {
+        if (!std::isfinite(v)) continue;
+        if (!runRanged_) runMin_ = runMax_ = v;
+        runRanged_ = true;
+        runMin_ = std::min(runMin_, static_cast<double>(v));
+        runMax_ = std::max(runMax_, static_cast<double>(v));
+    }
+}
+
+std::optional<ColourRange> ViewPanel::runRange() const {
+    if (!runValid_ || !runRanged_ || runField_ != field_ || !(runMax_ > runMin_))
+        return std::nullopt;
+    ColourRange r;
+    r.automatic = false;
+    r.min = runMin_;
+    r.max = runMax_;
+    return r;
+}
+
+void ViewPanel::setNotice(const QString& text) {
+    notice_->setText(text);
+    notice_->setVisible(!text.isEmpty());
+}
+
+QString ViewPanel::notice() const {
+    return notice_->isHidden() ? QString() : notice_->text();
+}
+
+bool ViewPanel::chooseAvailableField() {
+    if (!snapshot_ || snapshot_->isAvailable(field_) || !snapshot_->isAvailable(Field::Pressure))
+        return false;
+    setField(Field::Pressure);
+    return true;
+}
+
 void ViewPanel::setField(Field f) {
     if (f == field_) return;
     field_ = f;
@@ -158,19 +217,32 @@ ColourRange ViewPanel::range() const {
     return r;
 }
 
-FieldMask ViewPanel::fieldMask() const { return FieldMask::all().withCracks(cracks_->isChecked()); }
+FieldMask ViewPanel::fieldMask() const {
+    return FieldMask::all().withCracks(cracks_->isChecked());
+}
 
-bool ViewPanel::arrowsShown() const { return arrows_->isChecked(); }
-bool ViewPanel::cracksShown() const { return cracks_->isChecked(); }
-void ViewPanel::setShowArrows(bool on) { arrows_->setChecked(on); }
-void ViewPanel::setShowCracks(bool on) { cracks_->setChecked(on); }
+bool ViewPanel::arrowsShown() const {
+    return arrows_->isChecked();
+}
+bool ViewPanel::cracksShown() const {
+    return cracks_->isChecked();
+}
+void ViewPanel::setShowArrows(bool on) {
+    arrows_->setChecked(on);
+}
+void ViewPanel::setShowCracks(bool on) {
+    cracks_->setChecked(on);
+}
 
-void ViewPanel::showSnapshot(const Snapshot* s) {
+void ViewPanel::showSnapshot(const Snapshot* s, bool now) {
     snapshot_ = s;
     if (!s) return;
     const qint64 wait = nextFrameAtMs_ - clock_.elapsed();
-    if (wait <= 0) renderNow();
-    else if (!paceTimer_.isActive()) paceTimer_.start(static_cast<int>(wait));
+    if (wait <= 0 || now) {
+        paceTimer_.stop();
+        renderNow();
+    } else if (!paceTimer_.isActive())
+        paceTimer_.start(static_cast<int>(wait));
 }
 
 void ViewPanel::renderNow() {
@@ -244,8 +316,17 @@ QString ViewPanel::readout(int k) const {
         const auto field = static_cast<Field>(f);
         if (!s.hasField(field) || !s.isAvailable(field)) continue;
         const double v = s.field(field)[static_cast<std::size_t>(k)];
+        const auto& names = field == Field::Body ? s.bodyNames : s.materialNames;
+        if ((field == Field::Body || field == Field::Material) && v >= 0 &&
+            static_cast<std::size_t>(v) < names.size()) { // by name, as the legend says
+            text += QString("   %1 %2")
+                        .arg(fieldInfo(field).label,
+                             QString::fromStdString(names[static_cast<std::size_t>(v)]));
+            continue;
+        }
         const DisplayUnit u = displayUnitFor(field, std::abs(v));
-        text += QString("   %1 %2%3").arg(fieldInfo(field).label)
+        text += QString("   %1 %2%3")
+                    .arg(fieldInfo(field).label)
                     .arg(v * u.scale, 0, 'g', 4)
                     .arg(u.label.isEmpty() ? QString() : " " + u.label);
     }
@@ -257,10 +338,17 @@ void ViewPanel::hover(double x, double y) {
     pointerX_ = x;
     pointerY_ = y;
     const int k = automatonAt(x, y);
-    readout_->setText(k >= 0 ? readout(k)
-                             : tr("x = %1, y = %2").arg(formatLength(x), formatLength(y)));
+    // Round-off about the origin reads as 0 (a pointer position is good to a pixel at most).
+    const double pixel = view_->worldPerPixel();
+    const auto tidy = [pixel](double v) { return std::abs(v) < 1e-3 * pixel ? 0.0 : v; };
+    readout_->setText(k >= 0
+                          ? readout(k)
+                          : tr("x = %1, y = %2").arg(formatLength(tidy(x)), formatLength(tidy(y))));
+    readout_->setToolTip(readout_->text());
 }
 
-QString ViewPanel::hoverText() const { return readout_->text(); }
+QString ViewPanel::hoverText() const {
+    return readout_->text();
+}
 
 } // namespace mca::ui

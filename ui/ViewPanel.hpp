@@ -6,8 +6,9 @@
 // per new snapshot, on the GUI thread. Rendering is paced so that the GUI thread is never busy
 // drawing more than about half the time: after a frame that took T, the next starts no sooner
 // than T later (a newer snapshot arriving meanwhile replaces the waiting one). On software OpenGL
-// with a large scene this keeps the window answering clicks and keys between frames. The camera follows the automata (fitted before each frame)
-// until the user pans or zooms; "Fit" goes back to following.
+// with a large scene this keeps the window answering clicks and keys between frames. The camera
+// follows the automata (fitted before each frame) until the user pans or zooms; "Fit" goes back to
+// following.
 //
 // In scene-setup mode the window shows a preview of the scene's lattice (a snapshot of the built,
 // unstepped scene) and the panel's SceneHandles draw the bodies' outlines with drag handles over
@@ -20,8 +21,12 @@
 // Two overlays can be switched on: velocity arrows and the cracks (broken lattice pairs), see
 // AutomataLayer. Cracks are asked of the solver only while shown (fieldMask()).
 //
+// The readout never asks for room: however long its line, the panel's width (and so the docks'
+// beside it) stays what the window gave it; the line is cut, its whole text is the tooltip.
+// A notice above the view (setNotice) says when what is shown is not the scene being edited.
+//
 // Object names: "fieldCombo", "autoRange", "rangeMin", "rangeMax", "fitView", "hoverReadout",
-// "vtkView", "showArrows", "showCracks".
+// "vtkView", "showArrows", "showCracks", "viewNotice".
 #pragma once
 
 #include "AutomataLayer.hpp"
@@ -33,6 +38,7 @@
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 
 class QCheckBox;
 class QComboBox;
@@ -55,6 +61,12 @@ public:
     SceneHandles* handles() const { return handles_.get(); }
     // Text shown instead of the time label ("" restores the time label).
     void setCaption(const QString& caption);
+    // A line above the view ("" hides it), e.g. that the results are out of date.
+    void setNotice(const QString& text);
+    QString notice() const;
+    // When the snapshot shown does not have the field coloured by (a new scene of another type),
+    // colours by pressure instead; returns whether it switched.
+    bool chooseAvailableField();
     const AutomataLayer& layer() const { return *layer_; }
     Field field() const { return field_; }
     void setField(Field f);
@@ -68,7 +80,15 @@ public:
     // the cracks while they are shown.
     FieldMask fieldMask() const;
 
-    void showSnapshot(const Snapshot* s);
+    // Shows `s` at the next paced frame, or at once with `now` (a run's final state: the view
+    // then agrees with the progress and the plots when the run's end is signalled).
+    void showSnapshot(const Snapshot* s, bool now = false);
+    // The range of the field coloured by over the snapshots of the run noted so far (each
+    // snapshot of the live run: noteRunSnapshot), or nothing before the first or when the field
+    // changed during the run.
+    void noteRunSnapshot(const Snapshot& s);
+    void resetRunRange();
+    std::optional<ColourRange> runRange() const;
     void clear();
     // Follow the automata again (after a new run, or the Fit button).
     void fitToAutomata();
@@ -100,9 +120,13 @@ private:
     QCheckBox* arrows_ = nullptr;
     QCheckBox* cracks_ = nullptr;
     QLabel* readout_ = nullptr;
+    QLabel* notice_ = nullptr;
+    double runMin_ = 0.0, runMax_ = 0.0;
+    bool runRanged_ = false, runValid_ = false;
+    Field runField_ = Field::Pressure;
     const Snapshot* snapshot_ = nullptr;
     Field field_ = Field::Pressure;
-    QTimer paceTimer_;       // a paced render waiting for its turn
+    QTimer paceTimer_; // a paced render waiting for its turn
     QElapsedTimer clock_;
     qint64 nextFrameAtMs_ = 0; // earliest start of the next render, on clock_
     bool follow_ = true;

@@ -204,6 +204,13 @@ void prepareOutputDir(const std::string& outDir, bool overwrite) {
     for (const char* name : kResultFiles) fs::remove(dir / name, ec);
 }
 
+void summarizeResults(nlohmann::json& s, SceneRecorder& recorder, const Simulation& sim,
+                      const EnergyBalance& energy) {
+    recorder.summarize(s, sim);
+    s["capped_automata"] = sim.cappedAutomata();
+    summarizeEnergy(s, energy);
+}
+
 RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     using Clock = std::chrono::steady_clock;
     const auto wallStart = Clock::now();
@@ -276,9 +283,7 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     nlohmann::json& s = report.summary;
     times.wallSeconds = std::chrono::duration<double>(Clock::now() - wallStart).count();
     summarizeRun(report, scene, *sim, times);
-    scenario.summarize(s, *sim);
-    s["capped_automata"] = sim->cappedAutomata();
-    summarizeEnergy(s, brokenState ? records.lastEnergy() : sim->energy());
+    summarizeResults(s, scenario, *sim, brokenState ? records.lastEnergy() : sim->energy());
 
     if (files) {
         records.commit();

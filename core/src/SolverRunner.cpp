@@ -10,6 +10,8 @@
 #include <omp.h>
 
 #include "mca/Measures.hpp"
+#include "mca/Run.hpp"
+#include "mca/SceneKind.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/Simulation.hpp"
 
@@ -181,6 +183,13 @@ void SolverRunner::threadMain(std::stop_token stop) {
     auto finish = [&](RunState s, std::optional<std::string> message) {
         setState(s);
         if (message) message_ = std::move(*message);
+        const bool whole = sim && sampler_ &&
+                           !(sim->stopped() && sim->instability()->kind == Instability::Kind::NonFinite);
+        if (whole) { // the batch run's results of the same state (summary.json)
+            nlohmann::json results = nlohmann::json::object();
+            summarizeResults(results, sampler_->recorder(), *sim, sim->energy());
+            slots_[back_].summary = results.dump();
+        }
         publish(sim.get());
         ended_.store(true, std::memory_order_release);
     };
@@ -229,6 +238,7 @@ void SolverRunner::threadMain(std::stop_token stop) {
 
             sim->step();
             ++stepsSincePublish_;
+            if (!sim->stopped()) sampler_->recorder().everyStep(*sim); // as the batch run does
             if (sim->stopped()) {
                 sampleSeries(*sim);
                 finish(RunState::Unstable, sim->instability()->message());

@@ -54,4 +54,13 @@ void prepareOutputDir(const std::string& outDir, bool overwrite);
 
 RunReport runScene(const SceneDesc& scene, const RunOptions& options);
 
+class SceneRecorder;
+class Simulation;
+struct EnergyBalance;
+// The results part of summary.json: the scene's own fields (its recorder's), capped_automata, the
+// energy ledger and energy_balance_error. runScene writes them; the GUI's runner puts the same in
+// its final snapshot (Snapshot::summary), so the window's results are the file's.
+void summarizeResults(nlohmann::json& s, SceneRecorder& recorder, const Simulation& sim,
+                      const EnergyBalance& energy);
+
 } // namespace mca

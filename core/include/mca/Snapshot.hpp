@@ -142,6 +142,9 @@ struct Snapshot {
     std::vector<float> cracks;
 
     SeriesBlock series;
+    // The final snapshot of a run that finished or was stopped or became unstable (with a whole
+    // state): the results of its summary.json (summarizeResults, Run.hpp) as JSON text; else "".
+    std::string summary;
 
     std::size_t automata() const { return x.size(); }
     bool hasField(Field f) const { return fields[static_cast<std::size_t>(f)].size() == x.size(); }

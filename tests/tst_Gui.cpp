@@ -145,6 +145,7 @@ private slots:
     void resultsPanelMatchesSummaryJson();
     void fileDialogsAddTheExtensionAndStartInDocuments();
     void helpMenuAndShortcuts();
+    void colourRangeModes();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -1190,8 +1191,8 @@ void tst_Gui::windowExportsAnImageSequence() {
     // A fixed colour range: no first pass over the long run.
     auto* automatic = window_->findChild<QCheckBox*>("autoRange");
     automatic->setChecked(false);
-    edit("rangeMin")->setText("-1e9");
-    edit("rangeMax")->setText("1e9");
+    edit("rangeMin")->setText("-1"); // GPa
+    edit("rangeMax")->setText("1");
     QVERIFY(!window_->viewPanel()->range().automatic);
     QVERIFY2(window_->exportSequence(dir_.filePath("cancelled"), 1e-6, QSize(320, 160), false, &error),
              qPrintable(error));
@@ -1601,6 +1602,55 @@ void tst_Gui::helpMenuAndShortcuts() {
     // action the keys are bound to is triggered instead.)
     window_->action("reset")->trigger();
     QVERIFY(waitFor([&] { return !run()->hasRun(); }, 5000)); // reset (the results were discarded)
+}
+
+// The colour range: a fixed one is typed in the bar's unit (GPa for pressure); "over the run"
+// keeps the widest range of the run; "symmetric" centres zero. A scene at rest (the preview) is
+// one colour, not its round-off drawn with the whole scale.
+void tst_Gui::colourRangeModes() {
+    type("solver.end_time", "10");
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    ViewPanel* v = window_->viewPanel();
+    QCOMPARE(window_->findChild<QLabel*>("rangeUnit")->text(), QString("GPa"));
+    auto* automatic = window_->findChild<QCheckBox*>("autoRange");
+    automatic->setChecked(false);
+    QVERIFY(close(edit("rangeMax")->text().toDouble(), v->layer().rangeMax() * 1e-9, 1e-3));
+    type("rangeMin", "-2");
+    type("rangeMax", "40");
+    QCOMPARE(v->range().min, -2e9);
+    QCOMPARE(v->range().max, 40e9);
+    QCOMPARE(v->layer().rangeMax(), 40e9);
+    automatic->setChecked(true);
+
+    float lo = 1e30f, hi = -1e30f, absMax = 0;
+    for (float p : snap().field(Field::Pressure)) lo = std::min(lo, p), hi = std::max(hi, p), absMax = std::max(absMax, std::abs(p));
+    window_->findChild<QCheckBox*>("runRange")->setChecked(true);
+    const ColourRange overRun = v->range();
+    QVERIFY(!overRun.automatic);
+    QVERIFY(overRun.max >= hi && overRun.min <= lo);
+    window_->findChild<QCheckBox*>("symmetricRange")->setChecked(true);
+    QCOMPARE(v->range().min, -v->range().max);
+    QVERIFY(v->range().max >= absMax);
+    window_->findChild<QCheckBox*>("runRange")->setChecked(false);
+    window_->findChild<QCheckBox*>("symmetricRange")->setChecked(false);
+    QVERIFY(window_->resetRun());
+
+    // At rest: the preview's pressures are round-off; the picture colours every automaton alike.
+    window_->document()->reset(sceneTypeUi("penetration").defaultDocument());
+    window_->document()->setValue("solver.automaton_size", 2e-3);
+    QVERIFY(showPreview());
+    const Snapshot* s = window_->preview();
+    QVERIFY(s && s->automata() > 500);
+    OffscreenRenderer r;
+    const QImage image = r.render(*s, Field::Pressure, {}, QSize(640, 480)).convertToFormat(QImage::Format_RGB32);
+    QSet<QRgb> colours;
+    for (std::size_t k = 0; k < s->automata(); k += 3) {
+        const QPointF at = r.worldToPixel(s->x[k], s->y[k]);
+        colours.insert(image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y())));
+    }
+    QVERIFY2(colours.size() <= 3, qPrintable(QString::number(colours.size())));
 }
 
 int main(int argc, char** argv) {

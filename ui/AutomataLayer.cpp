@@ -47,11 +47,10 @@ constexpr const char* kDiscShader =
     "if (dist2 > 0.72) { diffuseColor *= 0.45; ambientColor *= 0.45; }\n";
 
 // Categorical fields (body, material): a palette of distinct colours, one per index.
-constexpr double kPalette[][3] = {{0.894, 0.467, 0.165}, {0.259, 0.522, 0.780},
-                                  {0.349, 0.694, 0.314}, {0.839, 0.153, 0.157},
-                                  {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294},
-                                  {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
-                                  {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
+constexpr double kPalette[][3] = {
+    {0.894, 0.467, 0.165}, {0.259, 0.522, 0.780}, {0.349, 0.694, 0.314}, {0.839, 0.153, 0.157},
+    {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294}, {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
+    {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
 constexpr int kPaletteSize = 10;
 
 constexpr float kOverlayZ = 0.01f; // m toward the camera (at z = 1): drawn over the discs
@@ -72,8 +71,10 @@ QString wrappedTitle(const QString& title) {
     const QString words = open < 0 ? title : title.left(open);
     QStringList lines;
     for (const QString& w : words.split(' ', Qt::SkipEmptyParts)) {
-        if (!lines.isEmpty() && lines.back().size() + 1 + w.size() <= 10) lines.back() += " " + w;
-        else lines << w;
+        if (!lines.isEmpty() && lines.back().size() + 1 + w.size() <= 10)
+            lines.back() += " " + w;
+        else
+            lines << w;
     }
     if (open >= 0) lines << title.mid(open + 1);
     return lines.join('\n');
@@ -173,7 +174,9 @@ struct AutomataLayer::Impl {
     QString arrowLegend;
 
     vtkLookupTable* lut() { return isCategorical ? categorical.Get() : continuous.Get(); }
-    const vtkLookupTable* lut() const { return isCategorical ? categorical.Get() : continuous.Get(); }
+    const vtkLookupTable* lut() const {
+        return isCategorical ? categorical.Get() : continuous.Get();
+    }
 };
 
 AutomataLayer::AutomataLayer(vtkRenderer* renderer) : d_(std::make_unique<Impl>()) {
@@ -265,9 +268,8 @@ AutomataLayer::AutomataLayer(vtkRenderer* renderer) : d_(std::make_unique<Impl>(
     setUpLines(d.arrows, kArrowColour, 2.0);
     d.arrowLabel->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     d.arrowLabel->GetPositionCoordinate()->SetValue(0.30, 0.03);
-    d.arrowLabel->GetTextProperty()->SetColor(qRed(kArrowColour) / 255.0,
-                                              qGreen(kArrowColour) / 255.0,
-                                              qBlue(kArrowColour) / 255.0);
+    d.arrowLabel->GetTextProperty()->SetColor(
+        qRed(kArrowColour) / 255.0, qGreen(kArrowColour) / 255.0, qBlue(kArrowColour) / 255.0);
     d.arrowLabel->SetVisibility(false);
     renderer->AddActor2D(d.arrowLabel);
 
@@ -298,8 +300,9 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
     auto* xyz = static_cast<float*>(d.points->GetData()->GetVoidPointer(0));
     d.radius->SetNumberOfTuples(static_cast<vtkIdType>(n));
     float* r = d.radius->GetPointer(0);
-    double b[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    double b[4] = {
+        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
     for (std::size_t k = 0; k < n; ++k) {
         xyz[3 * k] = s.x[k];
@@ -315,7 +318,8 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
         vmax = std::max(vmax, v);
     }
     if (n) std::copy(b, b + 4, d.bounds);
-    d.minRadius = n ? static_cast<double>(*std::min_element(s.radius.begin(), s.radius.end())) : 0.0;
+    d.minRadius =
+        n ? static_cast<double>(*std::min_element(s.radius.begin(), s.radius.end())) : 0.0;
 
     // The colour scale.
     const FieldInfo& info = fieldInfo(f);
@@ -324,8 +328,8 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
     if (d.isCategorical) {
         // One colour per index, annotated with the body's or material's name on the bar.
         const std::vector<std::string>& names = f == Field::Body ? s.bodyNames : s.materialNames;
-        const int classes = std::max({1, static_cast<int>(std::lround(vmax)) + 1,
-                                      static_cast<int>(names.size())});
+        const int classes =
+            std::max({1, static_cast<int>(std::lround(vmax)) + 1, static_cast<int>(names.size())});
         d.categorical->SetNumberOfTableValues(classes);
         d.categorical->ResetAnnotations();
         for (int k = 0; k < classes; ++k) {
@@ -348,6 +352,14 @@ void AutomataLayer::setSnapshot(const Snapshot& s, Field f, const ColourRange& r
             const double span = std::max(std::abs(d.lo), std::abs(d.hi));
             if (std::abs(d.lo) < 1e-6 * span) d.lo = 0.0;
             if (std::abs(d.hi) < 1e-6 * span) d.hi = 0.0;
+            // Below a field's noise floor (a scene at rest: +-0.005 Pa, damage +-1e-12) the
+            // values are round-off: one colour, on a range of the floor's size.
+            const QString unit = fieldInfo(f).unit;
+            const double noise = unit == "Pa" ? 1e3 : unit == "m/s" ? 1e-3 : 1e-6;
+            if (span < noise) {
+                d.lo = vmin < 0.0 ? -noise : 0.0;
+                d.hi = vmax > 0.0 || vmin >= 0.0 ? noise : 0.0;
+            }
         } else {
             d.lo = range.min;
             d.hi = range.max;
@@ -395,8 +407,12 @@ void AutomataLayer::updateOverlays(const Snapshot& s) {
         for (std::size_t k = 0; k < cracks; ++k) {
             const float* c = s.cracks.data() + 4 * k;
             float* q = p + 6 * k;
-            q[0] = c[0]; q[1] = c[1]; q[2] = kOverlayZ;
-            q[3] = c[2]; q[4] = c[3]; q[5] = kOverlayZ;
+            q[0] = c[0];
+            q[1] = c[1];
+            q[2] = kOverlayZ;
+            q[3] = c[2];
+            q[4] = c[3];
+            q[5] = kOverlayZ;
         }
     }
     d.cracks.modified();
@@ -445,25 +461,43 @@ void AutomataLayer::updateOverlays(const Snapshot& s) {
     d.arrows.modified();
     d.arrowCount = count;
     d.arrows.actor->SetVisibility(count > 0);
-    d.arrowLegend = show ? QString("velocity arrows: %1 = %2 m/s%3")
-                               .arg(formatLength(d.arrowLength))
-                               .arg(vmax, 0, 'g', 3)
-                               .arg(stride > 1 ? QString(", 1 automaton in %1").arg(stride)
-                                               : QString())
-                         : QString();
+    d.arrowLegend =
+        show ? QString("velocity arrows: %1 = %2 m/s%3")
+                   .arg(formatLength(d.arrowLength))
+                   .arg(vmax, 0, 'g', 3)
+                   .arg(stride > 1 ? QString(", 1 automaton in %1").arg(stride) : QString())
+             : QString();
     d.arrowLabel->SetInput(d.arrowLegend.toUtf8().constData());
     d.arrowLabel->SetVisibility(show);
 }
 
-void AutomataLayer::setShowArrows(bool on) { d_->showArrows = on; }
-void AutomataLayer::setShowCracks(bool on) { d_->showCracks = on; }
-bool AutomataLayer::showArrows() const { return d_->showArrows; }
-bool AutomataLayer::showCracks() const { return d_->showCracks; }
-std::size_t AutomataLayer::arrowCount() const { return d_->arrowCount; }
-std::size_t AutomataLayer::crackCount() const { return d_->crackCount; }
-double AutomataLayer::arrowFullLength() const { return d_->arrowLength; }
-double AutomataLayer::arrowMaxSpeed() const { return d_->arrowSpeed; }
-QString AutomataLayer::arrowLegend() const { return d_->arrowLegend; }
+void AutomataLayer::setShowArrows(bool on) {
+    d_->showArrows = on;
+}
+void AutomataLayer::setShowCracks(bool on) {
+    d_->showCracks = on;
+}
+bool AutomataLayer::showArrows() const {
+    return d_->showArrows;
+}
+bool AutomataLayer::showCracks() const {
+    return d_->showCracks;
+}
+std::size_t AutomataLayer::arrowCount() const {
+    return d_->arrowCount;
+}
+std::size_t AutomataLayer::crackCount() const {
+    return d_->crackCount;
+}
+double AutomataLayer::arrowFullLength() const {
+    return d_->arrowLength;
+}
+double AutomataLayer::arrowMaxSpeed() const {
+    return d_->arrowSpeed;
+}
+QString AutomataLayer::arrowLegend() const {
+    return d_->arrowLegend;
+}
 
 QString AutomataLayer::barTitle() const {
     const FieldInfo& info = fieldInfo(d_->field);
@@ -471,7 +505,9 @@ QString AutomataLayer::barTitle() const {
                                     : QString("%1 (%2)").arg(info.label, d_->unit.label);
 }
 
-QString AutomataLayer::timeText() const { return d_->timeText; }
+QString AutomataLayer::timeText() const {
+    return d_->timeText;
+}
 
 void AutomataLayer::setCaption(const QString& caption) {
     d_->caption = caption;
@@ -544,13 +580,22 @@ void AutomataLayer::updateAnnotations(int w, int h) {
     pts->Modified();
     d.scalePoly->Modified();
     d.scaleLabel->SetInput(formatLength(length).toUtf8().constData());
-    d.scaleLabel->SetDisplayPosition(static_cast<int>(x0 + 0.5 * px), static_cast<int>(y0 + tick + 4));
+    d.scaleLabel->SetDisplayPosition(static_cast<int>(x0 + 0.5 * px),
+                                     static_cast<int>(y0 + tick + 4));
 }
 
-bool AutomataLayer::empty() const { return d_->count == 0; }
-std::size_t AutomataLayer::automata() const { return d_->count; }
-double AutomataLayer::rangeMin() const { return d_->lo; }
-double AutomataLayer::rangeMax() const { return d_->hi; }
+bool AutomataLayer::empty() const {
+    return d_->count == 0;
+}
+std::size_t AutomataLayer::automata() const {
+    return d_->count;
+}
+double AutomataLayer::rangeMin() const {
+    return d_->lo;
+}
+double AutomataLayer::rangeMax() const {
+    return d_->hi;
+}
 
 QColor AutomataLayer::colourFor(double value) const {
     double rgb[3];
@@ -564,6 +609,8 @@ void AutomataLayer::setBackground(const QColor& c) {
     d_->renderer->SetBackground(c.redF(), c.greenF(), c.blueF());
 }
 
-QColor AutomataLayer::background() const { return d_->backgroundColour; }
+QColor AutomataLayer::background() const {
+    return d_->backgroundColour;
+}
 
 } // namespace mca::ui

@@ -73,7 +73,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                        QMessageBox::StandardButton d) { return asker_(title, text, b, d); };
     hooks.runRange = [this]() -> std::optional<ColourRange> {
         if (!run_->hasRun() || resultsOutOfDate()) return std::nullopt;
-        return view_->runRange();
+        return view_->runRange(true);
     };
     hooks.niceness = solverNiceness_;
     hooks.threads = solverThreads();

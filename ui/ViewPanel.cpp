@@ -10,6 +10,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QToolBar>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -20,8 +21,11 @@ namespace mca::ui {
 ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
-    auto* controls = new QHBoxLayout;
-    controls->setContentsMargins(4, 2, 4, 2);
+    // A tool bar: when the view is narrow, what does not fit goes behind its extension button
+    // (the row never widens the panel).
+    auto* controls = new QToolBar(this);
+    controls->setObjectName("viewControls");
+    controls->setIconSize(QSize(16, 16));
     fieldCombo_ = new QComboBox(this);
     fieldCombo_->setObjectName("fieldCombo");
     for (std::size_t k = 0; k < kFieldCount; ++k) {
@@ -51,14 +55,29 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     connect(autoRange_, &QCheckBox::toggled, this, [this](bool automatic) {
         min_->setEnabled(!automatic);
         max_->setEnabled(!automatic);
+        overRun_->setEnabled(automatic);
         if (!automatic && min_->text().isEmpty() && !layer_->empty()) { // start from what is shown
-            min_->setText(QString::number(layer_->rangeMin(), 'g', 4));
-            max_->setText(QString::number(layer_->rangeMax(), 'g', 4));
+            const double scale = rangeUnit().scale;
+            min_->setText(QString::number(layer_->rangeMin() * scale, 'g', 4));
+            max_->setText(QString::number(layer_->rangeMax() * scale, 'g', 4));
         }
         rerender();
     });
+    overRun_ = new QCheckBox(tr("over the run"), this);
+    overRun_->setObjectName("runRange");
+    overRun_->setToolTip(tr("Keep the widest range of the run so far, so that colours compare "
+                            "over time"));
+    symmetric_ = new QCheckBox(tr("symmetric"), this);
+    symmetric_->setObjectName("symmetricRange");
+    symmetric_->setToolTip(tr("A range symmetric about zero (for signed fields: zero is the "
+                              "middle colour)"));
+    for (QCheckBox* b : {overRun_, symmetric_})
+        connect(b, &QCheckBox::toggled, this, &ViewPanel::rerender);
     unit_ = new QLabel(this);
+    unit_->setObjectName("rangeUnit");
     controls->addWidget(autoRange_);
+    controls->addWidget(overRun_);
+    controls->addWidget(symmetric_);
     controls->addWidget(min_);
     controls->addWidget(max_);
     controls->addWidget(unit_);
@@ -86,8 +105,7 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     });
     controls->addWidget(arrows_);
     controls->addWidget(cracks_);
-    controls->addStretch(1);
-    layout->addLayout(controls);
+    layout->addWidget(controls);
 
     notice_ = new QLabel(this);
     notice_->setObjectName("viewNotice");
@@ -130,7 +148,7 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
         pointerInside_ = false;
         readout_->clear();
     });
-    unit_->setText(fieldInfo(field_).unit);
+    unit_->setText(rangeUnit().label);
 }
 
 ViewPanel::~ViewPanel() {
@@ -145,16 +163,13 @@ void ViewPanel::setCaption(const QString& caption) {
 
 void ViewPanel::resetRunRange() {
     runValid_ = true;
+    runWhole_ = true;
     runRanged_ = false;
     runField_ = field_;
 }
 
 void ViewPanel::noteRunSnapshot(const Snapshot& s) {
-    if (!runValid_) return;
-    if (runField_ != field_ || !s.hasField(field_)) {
-        runValid_ = false; // a range over part of the run only is not the run's
-        return;
-    }
+    if (!runValid_ || runField_ != field_ || !s.hasField(field_)) return;
     for (float v : s.field(field_)) {
         if (!std::isfinite(v)) continue;
         if (!runRanged_) runMin_ = runMax_ = v;
@@ -164,8 +179,9 @@ void ViewPanel::noteRunSnapshot(const Snapshot& s) {
     }
 }
 
-std::optional<ColourRange> ViewPanel::runRange() const {
-    if (!runValid_ || !runRanged_ || runField_ != field_ || !(runMax_ > runMin_))
+std::optional<ColourRange> ViewPanel::runRange(bool wholeRun) const {
+    if (!runValid_ || !runRanged_ || runField_ != field_ || !(runMax_ > runMin_) ||
+        (wholeRun && !runWhole_))
         return std::nullopt;
     ColourRange r;
     r.automatic = false;
@@ -195,7 +211,12 @@ void ViewPanel::setField(Field f) {
     field_ = f;
     const int index = fieldCombo_->findData(static_cast<int>(f));
     if (index != fieldCombo_->currentIndex()) fieldCombo_->setCurrentIndex(index);
-    unit_->setText(fieldInfo(f).unit);
+    unit_->setText(rangeUnit().label);
+    if (runValid_) { // the range over the run starts again for this field
+        runField_ = f;
+        runRanged_ = false;
+        runWhole_ = false;
+    }
     // A fixed range belongs to one field.
     min_->clear();
     max_->clear();
@@ -204,15 +225,39 @@ void ViewPanel::setField(Field f) {
     rerender();
 }
 
+DisplayUnit ViewPanel::rangeUnit() const {
+    // Stresses in GPa (the scale bar's unit for the waves of these scenes), the rest in SI.
+    return QString(fieldInfo(field_).unit) == "Pa" ? DisplayUnit{1e-9, "GPa"}
+                                                   : displayUnitFor(field_, 1.0);
+}
+
 ColourRange ViewPanel::range() const {
     ColourRange r;
     bool okMin = false, okMax = false;
-    const double lo = min_->text().toDouble(&okMin), hi = max_->text().toDouble(&okMax);
+    const double scale = rangeUnit().scale;
+    const double lo = min_->text().toDouble(&okMin) / scale;
+    const double hi = max_->text().toDouble(&okMax) / scale;
     // A fixed range needs two numbers, min < max; until then the range stays automatic.
     r.automatic = autoRange_->isChecked() || !okMin || !okMax || !(hi > lo);
     if (!r.automatic) {
         r.min = lo;
         r.max = hi;
+    } else if (overRun_->isChecked()) {
+        if (const auto run = runRange(false)) r = *run;
+    }
+    if (symmetric_->isChecked()) {
+        double m = 0.0;
+        if (!r.automatic) {
+            m = std::max(std::abs(r.min), std::abs(r.max));
+        } else if (snapshot_ && snapshot_->hasField(field_)) {
+            for (float v : snapshot_->field(field_))
+                if (std::isfinite(v)) m = std::max(m, static_cast<double>(std::abs(v)));
+        }
+        if (m > 0) {
+            r.automatic = false;
+            r.min = -m;
+            r.max = m;
+        }
     }
     return r;
 }
@@ -256,7 +301,9 @@ void ViewPanel::renderNow() {
 void ViewPanel::rerender() {
     const bool bad = !autoRange_->isChecked() && range().automatic;
     for (QLineEdit* e : {min_, max_}) e->setStyleSheet(bad ? "border: 2px solid #d33;" : "");
-    min_->setToolTip(bad ? tr("A fixed range needs two numbers, min < max (SI units)") : QString());
+    min_->setToolTip(
+        bad ? tr("A fixed range needs two numbers, min < max (%1)").arg(rangeUnit().label)
+            : QString());
     renderNow(); // the user's change is shown at once
 }
 

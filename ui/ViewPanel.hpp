@@ -1,6 +1,8 @@
 // ViewPanel: the live view of the automata (VtkView + AutomataLayer), with its controls: the field
-// to colour by, the colour range (automatic, or fixed between two values) and a readout of the
-// automaton under the pointer (its index, position and every field the snapshot carries).
+// to colour by, the colour range (automatic for each frame, automatic over the run so far, or
+// fixed between two values typed in the field's display unit: GPa for stresses; any of them
+// optionally symmetric about zero) and a readout of the automaton under the pointer (its index,
+// position and every field the snapshot carries).
 //
 // showSnapshot() copies the snapshot into the layer's arrays and schedules one repaint: one render
 // per new snapshot, on the GUI thread. Rendering is paced so that the GUI thread is never busy
@@ -26,7 +28,7 @@
 // A notice above the view (setNotice) says when what is shown is not the scene being edited.
 //
 // Object names: "fieldCombo", "autoRange", "rangeMin", "rangeMax", "fitView", "hoverReadout",
-// "vtkView", "showArrows", "showCracks", "viewNotice".
+// "vtkView", "showArrows", "showCracks", "viewNotice", "runRange", "symmetricRange".
 #pragma once
 
 #include "AutomataLayer.hpp"
@@ -84,11 +86,13 @@ public:
     // then agrees with the progress and the plots when the run's end is signalled).
     void showSnapshot(const Snapshot* s, bool now = false);
     // The range of the field coloured by over the snapshots of the run noted so far (each
-    // snapshot of the live run: noteRunSnapshot), or nothing before the first or when the field
-    // changed during the run.
+    // snapshot of the live run: noteRunSnapshot, since resetRunRange at its start), or nothing
+    // before the first; with `wholeRun`, only when the field has not changed during the run.
     void noteRunSnapshot(const Snapshot& s);
     void resetRunRange();
-    std::optional<ColourRange> runRange() const;
+    std::optional<ColourRange> runRange(bool wholeRun) const;
+    // The unit the fixed range is typed in (GPa for the stresses, else the field's SI unit).
+    DisplayUnit rangeUnit() const;
     void clear();
     // Follow the automata again (after a new run, or the Fit button).
     void fitToAutomata();
@@ -114,6 +118,8 @@ private:
     std::unique_ptr<SceneHandles> handles_; // before the view's renderer goes, like layer_
     QComboBox* fieldCombo_ = nullptr;
     QCheckBox* autoRange_ = nullptr;
+    QCheckBox* overRun_ = nullptr;
+    QCheckBox* symmetric_ = nullptr;
     QLineEdit* min_ = nullptr;
     QLineEdit* max_ = nullptr;
     QLabel* unit_ = nullptr;
@@ -122,7 +128,7 @@ private:
     QLabel* readout_ = nullptr;
     QLabel* notice_ = nullptr;
     double runMin_ = 0.0, runMax_ = 0.0;
-    bool runRanged_ = false, runValid_ = false;
+    bool runRanged_ = false, runValid_ = false, runWhole_ = false;
     Field runField_ = Field::Pressure;
     const Snapshot* snapshot_ = nullptr;
     Field field_ = Field::Pressure;

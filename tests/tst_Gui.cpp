@@ -146,6 +146,7 @@ private slots:
     void fileDialogsAddTheExtensionAndStartInDocuments();
     void helpMenuAndShortcuts();
     void colourRangeModes();
+    void formKeepsItsChoicesNameAndWarnings();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -1651,6 +1652,43 @@ void tst_Gui::colourRangeModes() {
         colours.insert(image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y())));
     }
     QVERIFY2(colours.size() <= 3, qPrintable(QString::number(colours.size())));
+}
+
+// While one field is invalid the drop-downs keep showing the values the scene runs with; the
+// scene's name and description are fields (saved with it); a run that ends crushed through (145 %
+// deformation) or in the adiabat's capped branch says so beside the progress.
+void tst_Gui::formKeepsItsChoicesNameAndWarnings() {
+    auto* response = window_->findChild<QComboBox*>("solver.response");
+    QCOMPARE(response->currentText(), QString("linear"));
+    window_->document()->setValue("solver.response", Json()); // left to its default
+    QCOMPARE(response->currentText(), QString("shock_adiabat"));
+    type("chain.automata", "-5");
+    QVERIFY(!window_->document()->isValid());
+    QCOMPARE(response->currentText(), QString("shock_adiabat")); // not blank
+    type("chain.automata", "100");
+
+    type("name", "my-chain");
+    type("description", "A chain typed in the test");
+    const QString file = dir_.filePath("named.json");
+    QVERIFY(window_->saveScene(file));
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const auto saved = nlohmann::json::parse(f.readAll().toStdString());
+    QCOMPARE(QString::fromStdString(saved.at("name").get<std::string>()), QString("my-chain"));
+    QCOMPARE(QString::fromStdString(saved.at("description").get<std::string>()),
+             QString("A chain typed in the test"));
+
+    window_->document()->reset(sceneTypeUi("compression").defaultDocument());
+    window_->document()->setValue("compression.velocity", 9000.0);
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }, 120000));
+    if (run()->state() == RunState::Finished) {
+        const QString m = window_->runPanel()->message();
+        QVERIFY2(m.contains("deformation reached") && m.contains("not physical"), qPrintable(m));
+    } else {
+        QCOMPARE(run()->state(), RunState::Unstable); // said in red anyway
+    }
 }
 
 int main(int argc, char** argv) {

@@ -433,8 +433,33 @@ void MainWindow::onRunEnded(RunState state, const QString& message) {
     runPanel_->setToolTip(text);
     // An instability or a failure stays in view (the status bar's message is soon replaced); the
     // results so far stay too: the last snapshot, the plots and the series, to inspect and export.
-    if (state == RunState::Unstable || state == RunState::Failed) runPanel_->setMessage(text, true);
+    if (state == RunState::Unstable || state == RunState::Failed)
+        runPanel_->setMessage(text, true);
+    else if (const QString warning = runWarning(message); !warning.isEmpty())
+        runPanel_->setMessage(warning, false);
     updateActions();
+}
+
+// What a run that ended normally should still say: the shock adiabat's capped branch (explained),
+// a deformation past 100 % (the driven end went through the specimen).
+QString MainWindow::runWarning(const QString& message) const {
+    QStringList out;
+    if (message.contains("capped branch"))
+        out << tr("Warning: automata were compressed into the shock adiabat's capped branch "
+                  "(past b eps ~ -0.62 its stiffness is capped, docs/formulation.md 2.3); the "
+                  "law does not describe them there, so results near them are approximate. %1")
+                   .arg(message);
+    const SeriesHistory& h = run_->history();
+    const int c = h.column("deformation");
+    if (c >= 0 && h.rowCount() > 0) {
+        const double last = h.at(h.rowCount() - 1, static_cast<std::size_t>(c));
+        if (last > 1.0)
+            out << tr("Warning: the deformation reached %1 %: the driven end has moved farther "
+                      "than the specimen was long, the automata are crushed through and the "
+                      "results are not physical.")
+                       .arg(last * 100.0, 0, 'f', 0);
+    }
+    return out.join(" ");
 }
 
 void MainWindow::updateActions() {

@@ -136,6 +136,7 @@ private:
     void onSnapshot();
     void onRunEnded(RunState state, const QString& message);
     void onDocumentReplaced();
+    QString runWarning(const QString& message) const;
     void discardRun();
     void updateOutOfDate();
     void updateActions();

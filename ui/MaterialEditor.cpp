@@ -49,6 +49,7 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
         Row row;
         row.spec = spec;
         row.edit = new QLineEdit(this);
+        letUndoReachTheDocument(row.edit);
         row.edit->setObjectName("material." + spec.path);
         row.edit->setToolTip(spec.help);
         connect(row.edit, &QLineEdit::editingFinished, this, [this, key = spec.path] {

@@ -110,6 +110,7 @@ QString SceneDocument::displayName() const {
 void SceneDocument::reset(const Json& doc, const QString& filePath) {
     undo_.clear();
     doc_ = doc;
+    resolved_ = Json(); // another document: none of its states was valid yet
     filePath_ = filePath;
     revalidate();
     undo_.setClean();
@@ -163,7 +164,9 @@ Json SceneDocument::value(const QString& path) const {
 
 Json SceneDocument::effectiveValue(const QString& path) const {
     if (const Json* v = find(doc_, path)) return *v;
-    if (const Json* r = scene_ ? find(resolved_, path) : nullptr) return *r;
+    // While a field is invalid, the other fields' defaults are those of the last valid state
+    // (the form's drop-downs keep showing them).
+    if (const Json* r = resolved_.is_null() ? nullptr : find(resolved_, path)) return *r;
     return Json();
 }
 
@@ -210,8 +213,7 @@ void SceneDocument::revalidate() {
         errorPath_.clear();
         errorMessage_.clear();
     } catch (const SceneError& e) {
-        scene_.reset();
-        resolved_ = Json();
+        scene_.reset(); // resolved_ stays: the last valid state's (effectiveValue)
         errorPath_ = QString::fromStdString(e.path());
         errorMessage_ = QString::fromStdString(e.what());
     }

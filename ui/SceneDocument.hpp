@@ -52,7 +52,7 @@ public:
     // A field by dotted path ("chain.automata"); null when absent.
     Json value(const QString& path) const;
     // The value the scene runs with: the document's, or the default it resolves to when the file
-    // leaves the field out (while the document is valid); for display.
+    // leaves the field out (while another field is invalid: the last valid state's); for display.
     Json effectiveValue(const QString& path) const;
     // Sets a field (null removes it) as one undoable edit; nothing happens if it is unchanged.
     void setValue(const QString& path, const Json& value, const QString& what = {});
@@ -85,7 +85,7 @@ private:
     QString filePath_;
     QUndoStack undo_;
     std::optional<SceneDesc> scene_;
-    Json resolved_; // sceneToJson(*scene_) while valid
+    Json resolved_; // sceneToJson of the last valid state of this document (null before one)
     QString errorPath_, errorMessage_;
     mutable QHash<QString, QString> fieldErrors_; // cache, cleared on every change
     bool wasValid_ = false;

@@ -3,9 +3,11 @@
 
 #include "mca/SceneIO.hpp"
 
+#include <QApplication>
 #include <QComboBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -49,6 +51,32 @@ QLabel* addFieldRow(QWidget* owner, QFormLayout* form, const FieldSpec& spec, QW
     v->addWidget(error);
     form->addRow(spec.unit.isEmpty() ? spec.label : spec.label + " (" + spec.unit + ")", cell);
     return error;
+}
+
+namespace {
+// Lets the window's Undo/Redo shortcuts through a line edit with nothing to undo itself.
+class UndoRouter : public QObject {
+public:
+    using QObject::QObject;
+    bool eventFilter(QObject* o, QEvent* e) override {
+        if (e->type() != QEvent::ShortcutOverride) return false;
+        auto* edit = qobject_cast<QLineEdit*>(o);
+        auto* key = static_cast<QKeyEvent*>(e);
+        if (!edit) return false;
+        // Nothing typed since the value was committed: the keys are the document's.
+        const bool pass = (key->matches(QKeySequence::Undo) || key->matches(QKeySequence::Redo)) &&
+                          !edit->isModified();
+        if (!pass) return false; // the line edit's own undo of what is being typed
+        key->ignore();           // not overridden: the shortcut goes to the window's action
+        return true;
+    }
+};
+} // namespace
+
+void letUndoReachTheDocument(QLineEdit* edit) {
+    static UndoRouter* router = new UndoRouter(qApp);
+    edit->installEventFilter(router);
+    QObject::connect(edit, &QLineEdit::editingFinished, edit, [edit] { edit->setModified(false); });
 }
 
 void markInvalid(QWidget* editor, bool invalid) {
@@ -148,6 +176,7 @@ void ScenePanel::rebuild() {
             row.editor = box;
         } else {
             auto* edit = new QLineEdit(this);
+            letUndoReachTheDocument(edit);
             connect(edit, &QLineEdit::editingFinished, this, [this, path = spec.path] {
                 for (const Row& r : rows_)
                     if (r.spec.path == path) commit(r);

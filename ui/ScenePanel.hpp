@@ -26,6 +26,7 @@
 
 class QFormLayout;
 class QLabel;
+class QLineEdit;
 
 namespace mca::ui {
 
@@ -46,8 +47,8 @@ private:
         QWidget* editor = nullptr;
         QLabel* error = nullptr;
     };
-    void rebuild();  // when the scene type changes
-    void refresh();  // values and messages from the document
+    void rebuild(); // when the scene type changes
+    void refresh(); // values and messages from the document
     void commit(const Row& row);
 
     SceneDocument* doc_;
@@ -65,10 +66,15 @@ QStringList materialNames(const SceneDocument& doc);
 // The path of the scene type's first material field ("chain.material"), "" if it has none.
 QString materialFieldPath(const SceneDocument& doc);
 
+// Ctrl+Z / Ctrl+Shift+Z in `edit` undo and redo the document's edits when nothing has been typed
+// into it since its value was committed (while typing, they undo the typing): a text field never
+// swallows them.
+void letUndoReachTheDocument(QLineEdit* edit);
+
 // Marks an editor as invalid (red frame) or valid.
 void markInvalid(QWidget* editor, bool invalid);
-// Adds `editor` (owned by `owner`) to `form` under the spec's label (with its unit), above a hidden error label named
-// `errorName` that shows the field's validation message; returns that label.
+// Adds `editor` (owned by `owner`) to `form` under the spec's label (with its unit), above a hidden
+// error label named `errorName` that shows the field's validation message; returns that label.
 QLabel* addFieldRow(QWidget* owner, QFormLayout* form, const FieldSpec& spec, QWidget* editor,
                     const QString& errorName);
 

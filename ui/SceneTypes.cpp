@@ -27,6 +27,16 @@ QList<SceneTypeUi> makeTypes() {
     const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {}};
     const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {}};
     const FieldSpec response{"solver.response", "Response law", K::Choice, "", 1.0, {}};
+    // Every scene's name and description (a saved scene says what it is, not what it was).
+    const FieldSpec name{
+        "name", "Name", K::Text, "", 1.0, {}, "The scene's name (summary.json's \"scene\")."};
+    const FieldSpec description{"description",
+                                "Description",
+                                K::Text,
+                                "",
+                                1.0,
+                                {},
+                                "What the scene is, in a sentence or two (kept in the file)."};
 
     SceneTypeUi chain;
     chain.type = "chain";
@@ -40,6 +50,8 @@ QList<SceneTypeUi> makeTypes() {
         size,
         endTime,
         response,
+        name,
+        description,
     };
     chain.plots = {
         {"Driven-end stress vs deformation",
@@ -69,6 +81,8 @@ QList<SceneTypeUi> makeTypes() {
         response,
         {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}},
         {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}},
+        name,
+        description,
     };
     compression.plots = {
         {"Driven-end stress vs deformation",
@@ -113,6 +127,8 @@ QList<SceneTypeUi> makeTypes() {
         size,
         endTime,
         response,
+        name,
+        description,
     };
     penetration.plots = {
         {"Rod velocity",
@@ -249,7 +265,7 @@ Json parseFieldText(const FieldSpec& spec, const QString& text) {
     if (t.isEmpty()) return nullptr;
     if (spec.kind == FieldSpec::Kind::Boolean && (t == "true" || t == "false")) return t == "true";
     if (spec.kind == FieldSpec::Kind::Choice || spec.kind == FieldSpec::Kind::Material ||
-        spec.kind == FieldSpec::Kind::Boolean)
+        spec.kind == FieldSpec::Kind::Boolean || spec.kind == FieldSpec::Kind::Text)
         return t.toStdString();
     bool ok = false;
     const double shown = t.toDouble(&ok); // C locale: the scene format's decimal point

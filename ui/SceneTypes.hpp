@@ -26,11 +26,12 @@ using Json = nlohmann::ordered_json;
 
 struct FieldSpec {
     enum class Kind {
-        Number,  // free text read as a number; anything else is kept as text (and reported)
-        Integer, // the same, for an integer field
-        Choice,  // one of `choices` (JSON strings)
-        Boolean, // true or false
-        Material // a material name: a preset or a key of the scene's "materials"
+        Number,   // free text read as a number; anything else is kept as text (and reported)
+        Integer,  // the same, for an integer field
+        Choice,   // one of `choices` (JSON strings)
+        Boolean,  // true or false
+        Material, // a material name: a preset or a key of the scene's "materials"
+        Text      // free text (the scene's name and description)
     };
     QString path;  // "chain.driven_velocity"
     QString label; // "Driven velocity"

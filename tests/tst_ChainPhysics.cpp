@@ -271,7 +271,7 @@ void tst_ChainPhysics::timeStepFollowsStiffening() {
     SceneDesc s = chainScene("steel", ResponseLaw::ShockAdiabat, 1000.0, n, d, 1.0);
     auto sim = buildSimulation(s);
     const MaterialDesc& m = s.materials.at("steel");
-    const double zeta = 0.06; // C_L c0 / c' at rest
+    const double zeta = sim->config.viscosity.linear; // C_L c0 / c' at rest
     const double expected0 = 0.3 * d / m.c0 * (std::sqrt(1 + zeta * zeta) - zeta);
     QVERIFY(std::abs(sim->dt() / expected0 - 1.0) < 1e-12);
     double prev = sim->dt(), minDt = prev;

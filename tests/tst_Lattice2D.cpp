@@ -88,6 +88,81 @@ Eigen::Matrix2d stressFromPairs(const Simulation& sim, std::size_t k) {
     return sigma;
 }
 
+// The Cauchy stress of automaton k recomputed from the forces its pairs apply and their current
+// geometry alone: sigma = (1/Omega) sum_j sym((q_j n_j) (x) F_j) over its pairs that carry force,
+// F_j the pair force on k and q_j n_j the arm from k's centre to the contact point, Omega =
+// Omega0 J. Plane strain: sigma_zz = 3 sigma_m - sigma_xx - sigma_yy (the mean stress is the
+// automaton's volume response). Returns the von Mises stress.
+double vonMisesFromForces(const Simulation& sim, std::size_t k, double jac, Eigen::Matrix2d* out = nullptr) {
+    const auto& a = sim.automata;
+    const auto& p = sim.pairs;
+    Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+    for (std::size_t q = 0; q < p.size(); ++q) {
+        if (!p.active[q]) continue;
+        const bool sideJ = static_cast<std::size_t>(p.j[q]) == k;
+        if (!sideJ && static_cast<std::size_t>(p.i[q]) != k) continue;
+        // Pair force on i is (fx, fy), along +n from i to j in tension; the arm of i points along
+        // +n, that of j along -n; the force on j is the opposite.
+        const Eigen::Vector2d n(p.nx[q], p.ny[q]);
+        const Eigen::Vector2d arm = sideJ ? Eigen::Vector2d(-p.qj[q] * n) : Eigen::Vector2d(p.qi[q] * n);
+        const Eigen::Vector2d f = sideJ ? Eigen::Vector2d(-p.fx[q], -p.fy[q]) : Eigen::Vector2d(p.fx[q], p.fy[q]);
+        const Eigen::Matrix2d rf = arm * f.transpose();
+        sigma += 0.5 * (rf + rf.transpose());
+    }
+    sigma /= a.volume0[k] * jac;
+    if (out) *out = sigma;
+    const double szz = 3.0 * a.sigmaM[k] - sigma(0, 0) - sigma(1, 1);
+    const double m = (sigma(0, 0) + sigma(1, 1) + szz) / 3.0;
+    const double dxx = sigma(0, 0) - m, dyy = sigma(1, 1) - m, dzz = szz - m;
+    return std::sqrt(1.5 * (dxx * dxx + dyy * dyy + dzz * dzz + 2.0 * sigma(0, 1) * sigma(0, 1)));
+}
+
+// The von Mises stress of automaton k from its own sides in the current geometry: sigma = sum_j
+// (S q_j / Omega) (sigma_j n(x)n + tau_j sym(n(x)t)) over its linked pairs, sigma_j = sigma_m + s_j
+// + h_j, Omega = Omega0 (1 + eps_v); sigma_zz = 3 sigma_m - sigma_xx - sigma_yy. For an interior
+// automaton (sum S q0 n0(x)n0 = Omega0 I in the reference state) this is what its sides transmit.
+double vonMisesFromSides(const Simulation& sim, std::size_t k) {
+    const auto& a = sim.automata;
+    const auto& p = sim.pairs;
+    Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+    for (std::size_t q = 0; q < p.size(); ++q) {
+        if (p.state[q] != PairState::Linked || !p.active[q]) continue;
+        const bool sideJ = static_cast<std::size_t>(p.j[q]) == k;
+        if (!sideJ && static_cast<std::size_t>(p.i[q]) != k) continue;
+        const Eigen::Vector2d n(p.nx[q], p.ny[q]), t(-p.ny[q], p.nx[q]);
+        const double central = a.sigmaM[k] + (sideJ ? p.sJ[q] + p.hgJ[q] : p.sI[q] + p.hgI[q]);
+        const double tau = sideJ ? p.tauJ[q] : p.tauI[q];
+        const double w = p.area[q] * (sideJ ? p.qj[q] : p.qi[q]) / (a.volume0[k] * (1.0 + a.epsV[k]));
+        sigma += w * (central * n * n.transpose() + tau * 0.5 * (n * t.transpose() + t * n.transpose()));
+    }
+    const double szz = 3.0 * a.sigmaM[k] - sigma(0, 0) - sigma(1, 1);
+    const double m = a.sigmaM[k];
+    const double dxx = sigma(0, 0) - m, dyy = sigma(1, 1) - m, dzz = szz - m;
+    return std::sqrt(1.5 * (dxx * dxx + dyy * dyy + dzz * dzz + 2.0 * sigma(0, 1) * sigma(0, 1)));
+}
+
+// The state behind a steady elastic-plastic shock in uniaxial strain driven at u (docs/formulation.md
+// 6.4): the elastic precursor at c_L carries HEL = Y (K + 4G/3)/(2G), then the plastic wave brings
+// the material to sigma_yy = f(eps) - 2Y/3 with (sigma_2 - sigma_1)(eps_2 - eps_1) = rho0 (u - u_1)^2
+// (Rankine-Hugoniot across it), f the shock adiabat K eps/(1 + b eps)^2.
+struct PlasticShock {
+    double pressure, sigmaYY, eps;
+};
+PlasticShock rankineHugoniot(const MaterialDesc& m, double u) {
+    const double K = m.bulkModulus(), G = m.shearModulus, Y = m.yieldStress, rho = m.density;
+    const double cl = std::sqrt((K + 4.0 * G / 3.0) / rho);
+    const double hel = Y * (K + 4.0 * G / 3.0) / (2.0 * G), u1 = hel / (rho * cl), e1 = -u1 / cl;
+    auto f = [&](double e) { return K * e / ((1.0 + m.b * e) * (1.0 + m.b * e)); };
+    auto g = [&](double e) { return (f(e) - 2.0 * Y / 3.0 + hel) * (e - e1) - rho * (u - u1) * (u - u1); };
+    double lo = -0.5, hi = e1 - 1e-12;
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (g(mid) > 0.0 ? lo : hi) = mid;
+    }
+    const double e2 = 0.5 * (lo + hi);
+    return {-f(e2), -(f(e2) - 2.0 * Y / 3.0), e2};
+}
+
 // First time each automaton's velocity component reaches `level` (linear interpolation), or NaN.
 struct Arrivals {
     std::vector<double> t;
@@ -144,6 +219,8 @@ private slots:
     void elasticWaveSpeeds_data();
     void elasticWaveSpeeds();
     void helAndTwoWaves();
+    void plasticShockRankineHugoniot_data();
+    void plasticShockRankineHugoniot();
     void barBreaksAtTheCriterion();
     void exactReferenceIsForceFreeAndTheStepLocal();
 };
@@ -333,8 +410,10 @@ void tst_Lattice2D::helAndTwoWaves() {
         if (!interior(*sim, k)) continue;
         if (a.returnFactor[k] < 1.0) {
             ++yielded;
-            const double yield = 0.792e9;
-            QVERIFY2(std::abs(a.vonMises[k] / yield - 1.0) < 1e-9, "a yielded automaton is off the yield surface");
+            // On the yield surface, from its sides' state (not the solver's own value).
+            const double vm = vonMisesFromSides(*sim, k);
+            QVERIFY2(std::abs(vm / 0.792e9 - 1.0) < 1e-6,
+                     qPrintable(QString("a yielded automaton is off the yield surface: %1 Pa").arg(vm)));
         }
         if (std::abs(a.vy[k]) >= vMid) slowestPlastic = std::min(slowestPlastic, a.y0[k]);
         // The precursor's plateau: passed by the elastic front, moving at about u_HEL (the
@@ -358,6 +437,84 @@ void tst_Lattice2D::helAndTwoWaves() {
     QVERIFY2(plasticTravel < 0.85 * cl * sim->time(),
              qPrintable(QString("plastic front travelled %1 m, precursor %2 m").arg(plasticTravel).arg(cl * sim->time())));
     QVERIFY(plasticTravel > 0.3 * cl * sim->time());
+}
+
+// docs/validation.md 4 (issue 15): behind a steady plastic shock the material is on the yield
+// surface, at the Rankine-Hugoniot state with strength. A periodic strip of the shock adiabat is
+// driven at u; behind the plastic front (material at u within 0.2 %, away from the piston) the
+// pressure must be within 1 % of the closed form, the von Mises stress recomputed from the pairs'
+// forces within 5 % of Y, and the stress on the driven layer within 1 % of sigma_yy.
+void tst_Lattice2D::plasticShockRankineHugoniot_data() {
+    QTest::addColumn<QString>("material");
+    QTest::addColumn<double>("yield");
+    QTest::addColumn<double>("velocity");
+    QTest::addColumn<double>("endTime");
+    QTest::newRow("4340 at 500 m/s") << "steel-4340" << 0.792e9 << 500.0 << 8e-6;
+    QTest::newRow("tungsten alloy at 300 m/s") << "tungsten-heavy-alloy" << 1.5e9 << 300.0 << 9e-6;
+}
+
+void tst_Lattice2D::plasticShockRankineHugoniot() {
+    QFETCH(QString, material);
+    QFETCH(double, yield);
+    QFETCH(double, velocity);
+    QFETCH(double, endTime);
+    const double height = 50e-3;
+    SceneDesc s = specimen(5e-3, height, velocity, 0.0);
+    const std::string name = material.toStdString();
+    s.materials.clear();
+    s.materials[name] = materialPresets().at(name);
+    s.materials.at(name).yieldStress = yield;
+    s.compression.material = name;
+    s.compression.sides = CompressionDesc::Sides::Periodic;
+    s.solver.plasticity = true;
+    s.solver.endTime = endTime;
+    auto sim = buildSimulation(s);
+    while (sim->time() < endTime && !sim->stopped()) sim->step();
+    QVERIFY(!sim->stopped());
+    const PlasticShock rh = rankineHugoniot(s.materials.at(name), velocity);
+    const auto& a = sim->automata;
+    double top = -1e300;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (a.boundary[k] == Boundary::Driven) top = std::max(top, a.y[k]);
+    // J of the shocked material from positions: the strain of the column behind the front.
+    double p = 0.0, vm = 0.0, vmMin = 1e300, vmMax = 0.0, sideMin = 1e300, sideMax = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (!interior(*sim, k) || a.y[k] > top - 3e-3) continue;
+        if (std::abs(-a.vy[k] / velocity - 1.0) > 2e-3) continue;
+        const double jac = 1.0 + rh.eps; // uniaxial strain: J = 1 + eps_yy behind the shock
+        const double v = vonMisesFromForces(*sim, k, jac);
+        const double own = vonMisesFromSides(*sim, k);
+        sideMin = std::min(sideMin, own);
+        sideMax = std::max(sideMax, own);
+        p += -a.sigmaM[k];
+        vm += v;
+        vmMin = std::min(vmMin, v);
+        vmMax = std::max(vmMax, v);
+        ++n;
+    }
+    QVERIFY2(n > 100, qPrintable(QString("%1 automata behind the front").arg(n)));
+    p /= n;
+    vm /= n;
+    double force = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (a.boundary[k] == Boundary::Driven) force += a.fy[k];
+    const double driven = force / sim->config.periodicWidth;
+    qInfo("%d automata: pressure %.4g Pa (RH %.4g), von Mises %.4g Pa (%.4g-%.4g; Y %.4g), "
+          "driven-end stress %.4g Pa (RH sigma_yy %.4g)",
+          n, p, rh.pressure, vm, vmMin, vmMax, yield, driven, rh.sigmaYY);
+    QVERIFY2(std::abs(p / rh.pressure - 1.0) < 0.01,
+             qPrintable(QString("pressure %1 Pa, Rankine-Hugoniot %2 Pa").arg(p).arg(rh.pressure)));
+    qInfo("von Mises from each automaton's own sides %.4g-%.4g Pa", sideMin, sideMax);
+    // Each pair force is the mean of its two sides, so a single automaton's virial mixes its
+    // neighbours' states: the region's mean is compared with Y, each automaton's own sides with
+    // Y likewise.
+    QVERIFY2(std::abs(vm / yield - 1.0) < 0.05,
+             qPrintable(QString("von Mises from the forces %1 Pa, Y %2 Pa").arg(vm).arg(yield)));
+    QVERIFY2(std::abs(sideMin / yield - 1.0) < 0.05 && std::abs(sideMax / yield - 1.0) < 0.05,
+             qPrintable(QString("von Mises from the sides %1-%2 Pa, Y %3 Pa").arg(sideMin).arg(sideMax).arg(yield)));
+    QVERIFY2(std::abs(driven / rh.sigmaYY - 1.0) < 0.01,
+             qPrintable(QString("driven-end stress %1 Pa, sigma_yy %2 Pa").arg(driven).arg(rh.sigmaYY)));
 }
 
 // docs/formulation.md 3.2 (a): a strip is pulled slowly (each wave round trip adds 1/40 of the

@@ -537,7 +537,7 @@ void tst_SceneIO::minimalSceneDefaults() {
     QCOMPARE(s.solver.endTime, 1e-5);
     QVERIFY(s.solver.response == ResponseLaw::ShockAdiabat);
     QCOMPARE(s.solver.viscosity.quadratic, 1.5);
-    QCOMPARE(s.solver.viscosity.linear, 0.06);
+    QCOMPARE(s.solver.viscosity.linear, 0.5);
     QCOMPARE(s.solver.timeStepUpdateInterval, 10);
     QCOMPARE(s.solver.viscosity.shear, 0.05);
     QCOMPARE(s.solver.manyBody, true);

@@ -59,7 +59,7 @@ struct ChainDesc {
 
 struct ViscosityDesc {
     double quadratic = 1.5; // C_Q of docs/formulation.md 4.1 (entered squared), dimensionless
-    double linear = 0.06;   // C_L of docs/formulation.md 4.1, dimensionless
+    double linear = 0.5;    // C_L of docs/formulation.md 4.1, dimensionless
     double shear = 0.05;    // zeta_t of the pair slip dashpot (2D), dimensionless
 };
 

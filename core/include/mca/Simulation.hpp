@@ -243,7 +243,7 @@ private:
     // Parts of the 2D stages (their files in step/).
     void rebuildContacts(); // ContactSearch.cpp: the list from the found contacts
     bool contactGridUnusable(double spanCells); // ContactSearch.cpp: stops a runaway or a NaN
-    double returnDissipation(std::size_t k, double M) const; // AutomatonStress.cpp
+    double returnDissipation(std::size_t k, double M, const double* shift) const; // AutomatonStress.cpp
     void noteBrokenPairs(std::size_t block); // PairForces2D.cpp: the automaton side of broken pairs
 
     // Quiet automata (Config::skipQuiet; step/QuietSkip.cpp).

@@ -49,6 +49,7 @@ struct Automata {
     std::vector<double> epsV;          // volumetric strain (Omega - Omega0)/Omega0 (seed eq 2-3)
     std::vector<double> dEpsV;         // its increment over the last step
     std::vector<double> sigmaM;        // mean stress f_EOS(epsV) + q, Pa (tension positive)
+    std::vector<double> viscousQ;      // its viscous part q of the last volume update, Pa (<= 0)
     std::vector<double> volSum;        // scratch: sum of S (q - q0) over the automaton's pairs, m^3
     std::vector<double> volOffset;     // S (q - q0) of pairs that broke open, fading out, m^3
     std::vector<double> dxx, dyy, dxy; // homogenised deviatoric stress of the pairs, Pa
@@ -66,11 +67,12 @@ struct Automata {
     // f(array, start) for every per-automaton array of doubles (of `a`, const or not), with the
     // value a new automaton starts from.
     template <class Self, class F> static void forEachDoubleArray(Self& a, F&& f) {
-        for (auto* v : {&a.x,        &a.y,        &a.vx,         &a.vy,      &a.fx,   &a.fy,
-                        &a.theta,    &a.omega,    &a.torque,     &a.x0,      &a.y0,   &a.mass,
-                        &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0, &a.epsV, &a.dEpsV,
-                        &a.sigmaM,   &a.volSum,   &a.volOffset,  &a.dxx,     &a.dyy,  &a.dxy,
-                        &a.vonMises, &a.epsP,     &a.exx,        &a.eyy,     &a.exy,  &a.tangentK})
+        for (auto* v : {&a.x,        &a.y,        &a.vx,         &a.vy,        &a.fx,   &a.fy,
+                        &a.theta,    &a.omega,    &a.torque,     &a.x0,        &a.y0,   &a.mass,
+                        &a.invMassX, &a.invMassY, &a.invInertia, &a.volume0,   &a.epsV, &a.dEpsV,
+                        &a.sigmaM,   &a.viscousQ, &a.volSum,     &a.volOffset, &a.dxx,  &a.dyy,
+                        &a.dxy,      &a.vonMises, &a.epsP,       &a.exx,       &a.eyy,  &a.exy,
+                        &a.tangentK})
             f(*v, 0.0);
         f(a.returnFactor, 1.0);
         f(a.xi, 1.0);

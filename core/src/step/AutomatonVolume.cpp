@@ -94,10 +94,11 @@ struct VolumeParams {
         a.epsV[k] = ev;
         const double rate = dev * invDt;
         const double q = laws::bulkViscosity(m.density, m.c0, rate, cq2d2, cld);
-        if (rate < 0.0) {
-            maxRate = std::max(maxRate, -rate);
-            viscPower += q * rate * a.volume0[k];
-        }
+        if (rate < 0.0) maxRate = std::max(maxRate, -rate);
+        // The work of q over the step as the integrator does it (velocity Verlet: the mean of
+        // the force at the start and at the end of the step over the step's strain increment).
+        viscPower += 0.5 * (q + a.viscousQ[k]) * rate * a.volume0[k];
+        a.viscousQ[k] = q;
         a.sigmaM[k] = m.response.stress(ev) + q;
         if (ev <= -1.0 && s.firstCollapsed < 0) s.firstCollapsed = static_cast<std::int64_t>(k);
         if (m.response.capped(ev) && !a.cappedOnce[k]) {

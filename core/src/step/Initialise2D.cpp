@@ -43,6 +43,16 @@ void Simulation::initialise2D() {
         p.qj[k] = p.q0j[k] * f;
         p.active[k] = p.state[k] == PairState::Linked || f < 1.0;
     }
+    work_->n0x.assign(latticePairs_, 0.0);
+    work_->n0y.assign(latticePairs_, 0.0);
+    for (std::size_t k = 0; k < latticePairs_; ++k) {
+        const double dx = step::wrap(a.x0[p.j[k]] - a.x0[p.i[k]], config.periodicWidth);
+        const double dy = a.y0[p.j[k]] - a.y0[p.i[k]];
+        const double len = std::sqrt(dx * dx + dy * dy);
+        work_->n0x[k] = len > 0.0 ? dx / len : 0.0;
+        work_->n0y[k] = len > 0.0 ? dy / len : 0.0;
+    }
+    work_->shift.assign(3 * n, 0.0);
     sumPairVolumes();
     for (std::size_t k = 0; k < n; ++k) {
         a.epsV[k] = a.volSum[k] / a.volume0[k];

@@ -16,6 +16,7 @@
 #include "mca/laws/Contact.hpp"
 #include "mca/laws/Fracture.hpp"
 #include "mca/laws/Friction.hpp"
+#include "mca/laws/RadialReturn.hpp"
 #include "mca/laws/StrainFit.hpp"
 
 namespace mca {
@@ -28,6 +29,7 @@ struct ForceParams {
     std::size_t lattice;
     const MaterialModel* mat;
     const double* impedance; // per material
+    const double* shift;     // per automaton: the return's side shift (step/AutomatonStress.cpp)
 };
 
 // (sigma_i(j) + sigma_j(i))/2: sigma_m + s (s alone without the many-body term) plus the
@@ -38,15 +40,20 @@ inline double central(const step::PairView& p, const step::AutomatonView& a, boo
                   ((manyBody ? a.sigmaM[j] + p.sJ[k] : p.sJ[k]) + p.hgJ[k]));
 }
 
-// The radial return on a linked pair's sides: the whole deviator scales by M, the path share of
-// the side's energy by M^2.
-inline void applyReturn(const step::PairView& p, const step::AutomatonView& a, std::size_t k,
-                        std::int32_t i, std::int32_t j) {
+// The radial return on a linked pair's sides (step/AutomatonStress.cpp): each side scales by its
+// automaton's M and takes its shift n.B.n, n.B.t; the path share of the side's energy scales by
+// M^2.
+inline void applyReturn(const step::PairView& p, const step::AutomatonView& a,
+                        const double* __restrict shift, std::size_t k, std::int32_t i,
+                        std::int32_t j) {
     const double Mi = a.returnFactor[i], Mj = a.returnFactor[j];
-    p.sI[k] *= Mi;
-    p.tauI[k] *= Mi;
-    p.sJ[k] *= Mj;
-    p.tauJ[k] *= Mj;
+    const double nx = p.nx[k], ny = p.ny[k];
+    const double* bi = shift + 3 * static_cast<std::size_t>(i);
+    const double* bj = shift + 3 * static_cast<std::size_t>(j);
+    p.sI[k] = Mi * p.sI[k] + laws::shiftNormal(bi, nx, ny);
+    p.tauI[k] = Mi * p.tauI[k] + laws::shiftTangential(bi, nx, ny);
+    p.sJ[k] = Mj * p.sJ[k] + laws::shiftNormal(bj, nx, ny);
+    p.tauJ[k] = Mj * p.tauJ[k] + laws::shiftTangential(bj, nx, ny);
     p.pathI[k] *= Mi * Mi;
     p.pathJ[k] *= Mj * Mj;
 }
@@ -142,7 +149,7 @@ inline void assemble(const step::PairView& p, std::size_t k, double sigma, doubl
         bool sigmaKnown = false; // the fracture test's sigma is the force's where nothing broke
         double sigma = 0.0;
         if (p.state[k] == PairState::Linked) {
-            if (c.plastic) applyReturn(p, a, k, i, j);
+            if (c.plastic) applyReturn(p, a, c.shift, k, i, j);
             if (c.fracture && k < c.lattice) {
                 sigma = central(p, a, c.manyBody, k, i, j);
                 sigmaKnown = true;
@@ -201,7 +208,8 @@ void Simulation::stagePairForces2D() {
                         config.manyBody,
                         lattice,
                         materials.data(),
-                        work_->impedance.data()};
+                        work_->impedance.data(),
+                        work_->shift.data()};
     const step::QuietSkip& quiet = work_->quiet;
     std::uint8_t* const brokeNow = work_->brokeNow.data();
     const std::size_t nb = step::forBlocks(

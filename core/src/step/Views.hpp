@@ -79,6 +79,7 @@ struct AutomatonView {
     double* __restrict epsV;
     double* __restrict dEpsV;
     double* __restrict sigmaM;
+    double* __restrict viscousQ;
     double* __restrict volSum;
     double* __restrict volOffset;
     double* __restrict returnFactor;
@@ -96,10 +97,11 @@ struct AutomatonView {
           mass(a.mass.data()), invMassX(a.invMassX.data()), invMassY(a.invMassY.data()),
           invInertia(a.invInertia.data()), volume0(a.volume0.data()), material(a.material.data()),
           edge(a.edge.data()), cappedOnce(a.cappedOnce.data()), epsV(a.epsV.data()),
-          dEpsV(a.dEpsV.data()), sigmaM(a.sigmaM.data()), volSum(a.volSum.data()),
-          volOffset(a.volOffset.data()), returnFactor(a.returnFactor.data()),
-          vonMises(a.vonMises.data()), epsP(a.epsP.data()), xi(a.xi.data()), exx(a.exx.data()),
-          eyy(a.eyy.data()), exy(a.exy.data()), tangentK(a.tangentK.data()) {}
+          dEpsV(a.dEpsV.data()), sigmaM(a.sigmaM.data()), viscousQ(a.viscousQ.data()),
+          volSum(a.volSum.data()), volOffset(a.volOffset.data()),
+          returnFactor(a.returnFactor.data()), vonMises(a.vonMises.data()), epsP(a.epsP.data()),
+          xi(a.xi.data()), exx(a.exx.data()), eyy(a.eyy.data()), exy(a.exy.data()),
+          tangentK(a.tangentK.data()) {}
 };
 
 } // namespace mca::step

@@ -214,6 +214,12 @@ struct Simulation::Work {
     std::vector<double> impedance;      // per material: rho0 c_s, Pa s/m (the slip dashpot)
     std::vector<double> shear;          // per automaton: its material's G, Pa (the pair passes)
     std::vector<std::uint8_t> brokeNow; // lattice pairs that broke in this step's force pass
+    // Per lattice pair: its direction in the reference state (from x0, y0), for the reference
+    // share of the mean stress in each automaton's stress tensor (step/AutomatonStress.cpp).
+    std::vector<double> n0x, n0y;
+    // Per automaton, scratch of the step: the side shift B (xx, yy, xy) of the radial return
+    // (laws::SideMap), which the force pass adds to the M-scaled sides of its linked pairs.
+    std::vector<double> shift;
 
     step::Incidence lists() const { return step::Incidence(incidence); }
     // Every block vector sized for n elements, so that a step does not allocate.

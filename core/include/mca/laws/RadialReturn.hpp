@@ -31,6 +31,53 @@ inline ReturnResult radialReturn(double vonMises, double yield, double shearModu
     return {true, yield / vonMises, (vonMises - yield) / (3.0 * shearModulus + hardening)};
 }
 
+// The side stresses that add a given in-plane tensor to an automaton's stress: side j of weight w_j
+// and direction n_j (t_j = (-ny, nx)) takes s_j = n.B.n and tau_j = n.B.t, which homogenise to
+// F(B) = sum_j w_j ((n.B.n) n(x)n + (n.B.t) sym(n(x)t)); for the six equal sides of an undeformed
+// interior automaton F is the identity. add() accumulates F over the sides, solve() returns the B
+// with F(B) = delta (components xx, yy, xy), or false where F is singular (too few directions).
+struct SideMap {
+    double m[3][3] = {};
+
+    void add(double w, double nx, double ny) {
+        const double u[3] = {nx * nx, ny * ny, 2.0 * nx * ny};              // n.B.n = u . b
+        const double v[3] = {-nx * ny, nx * ny, nx * nx - ny * ny};         // n.B.t = v . b
+        const double p[3] = {nx * nx, ny * ny, nx * ny};                    // n(x)n
+        const double r[3] = {-nx * ny, nx * ny, 0.5 * (nx * nx - ny * ny)}; // sym(n(x)t)
+        for (int a = 0; a < 3; ++a)
+            for (int c = 0; c < 3; ++c) m[a][c] += w * (p[a] * u[c] + r[a] * v[c]);
+    }
+
+    bool solve(const double delta[3], double b[3]) const {
+        const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        double norm2 = 0.0;
+        for (const auto& row : m)
+            for (const double x : row) norm2 += x * x;
+        const double scale = norm2 * std::sqrt(norm2); // |F|^3: det relative to the map's size
+        if (!(scale > 0.0) || !(std::abs(det) > 1e-9 * scale)) return false;
+        for (int c = 0; c < 3; ++c) { // Cramer's rule
+            double t[3][3];
+            for (int a = 0; a < 3; ++a)
+                for (int e = 0; e < 3; ++e) t[a][e] = e == c ? delta[a] : m[a][e];
+            b[c] = (t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) -
+                    t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
+                    t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0])) /
+                   det;
+        }
+        return true;
+    }
+};
+
+// The side stresses of a shift B (xx, yy, xy) on a side of direction (nx, ny): n.B.n and n.B.t.
+inline double shiftNormal(const double* b, double nx, double ny) {
+    return nx * nx * b[0] + ny * ny * b[1] + 2.0 * nx * ny * b[2];
+}
+inline double shiftTangential(const double* b, double nx, double ny) {
+    return nx * ny * (b[1] - b[0]) + (nx * nx - ny * ny) * b[2];
+}
+
 // The 3D von Mises stress of a plane-strain deviator (dxx, dyy, dxy), s_zz = -(dxx + dyy).
 inline double vonMisesPlaneStrain(double dxx, double dyy, double dxy) {
     const double zz = -(dxx + dyy);

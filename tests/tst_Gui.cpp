@@ -551,6 +551,16 @@ void tst_Gui::materialEditorFractureAndScatter() {
     type("material.scatter.width", "0.1");
     QVERIFY(close(densityAt(1.0), 1.0 / (0.1 * std::sqrt(2.0 * M_PI)), 1e-3));
 
+    // Switching to Weibull: a width of 0.1 is no Weibull modulus; it becomes 10, in the same edit.
+    const int undos = doc->undoStack()->count();
+    type("material.scatter.distribution", "weibull");
+    QVERIFY2(doc->isValid(), qPrintable(doc->errorMessage()));
+    QCOMPARE(doc->scene()->materials.at("steel").scatterWidth, 10.0);
+    QCOMPARE(edit("material.scatter.width")->text(), QString("10"));
+    QCOMPARE(doc->undoStack()->count(), undos + 1);
+    window_->action("undo")->trigger();
+    QCOMPARE(doc->scene()->materials.at("steel").scatterWidth, 0.1);
+
     type("material.scatter.distribution", "uniform");
     type("material.scatter.width", "1.5"); // uniform allows w < 1
     auto* err = window_->findChild<QLabel*>("error:material.scatter.width");

@@ -13,6 +13,7 @@
 #include <QChart>
 #include <QChartView>
 #include <QComboBox>
+#include <QCompleter>
 #include <QFormLayout>
 #include <QLabel>
 #include <QLineEdit>
@@ -50,6 +51,12 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
         row.spec = spec;
         row.edit = new QLineEdit(this);
         letUndoReachTheDocument(row.edit);
+        if (!spec.choices.isEmpty()) { // the allowed names complete as they are typed
+            auto* completer = new QCompleter(spec.choices, row.edit);
+            completer->setCompletionMode(QCompleter::UnfilteredPopupCompletion);
+            row.edit->setCompleter(completer);
+            row.edit->setPlaceholderText(spec.choices.join(", "));
+        }
         row.edit->setObjectName("material." + spec.path);
         row.edit->setToolTip(spec.help);
         connect(row.edit, &QLineEdit::editingFinished, this, [this, key = spec.path] {
@@ -57,6 +64,21 @@ MaterialEditor::MaterialEditor(SceneDocument* doc, QWidget* parent) : QWidget(pa
             for (const Row& r : rows_) {
                 if (r.spec.path != key) continue;
                 const Json v = parseFieldText(r.spec, r.edit->text());
+                if (key == "scatter.distribution" && v.is_string()) {
+                    // The width means another thing for each distribution (a half-width, a CV, a
+                    // Weibull modulus): one it does not allow becomes that distribution's usual
+                    // value, in the same edit, instead of a silently invalid field.
+                    const QString dist = QString::fromStdString(v.get<std::string>());
+                    double width = scatterWidth();
+                    const bool weibull = dist == "weibull";
+                    const bool ok =
+                        weibull ? width >= 1.0 && width <= 200.0 : width >= 0.0 && width < 1.0;
+                    if (!ok && dist != "none") width = weibull ? 10.0 : 0.1;
+                    doc_->setValue(keyPath("scatter"),
+                                   Json{{"distribution", dist.toStdString()}, {"width", width}},
+                                   tr("Set %1 of %2").arg(r.spec.label, materialName()));
+                    continue;
+                }
                 if (key.startsWith("scatter.") && !doc_->value(keyPath("scatter")).is_object()) {
                     // A scene's scatter object replaces the preset's as a whole: start it from the
                     // values shown, so that setting the width keeps the preset's distribution.

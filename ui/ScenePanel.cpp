@@ -223,7 +223,10 @@ void ScenePanel::refresh() {
             box->setCurrentIndex(index);
         } else if (auto* edit = qobject_cast<QLineEdit*>(row.editor)) {
             // Keep what the user typed when it reads as the same value (e.g. "0.50").
-            if (parseFieldText(row.spec, edit->text()) != v) edit->setText(text);
+            if (parseFieldText(row.spec, edit->text()) != v) {
+                edit->setText(text);
+                edit->setCursorPosition(0); // a long text (the description) shows its start
+            }
         }
         const QString message = displayMessage(row.spec, doc_->fieldError(row.spec.path));
         row.error->setText(message);

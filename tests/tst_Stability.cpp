@@ -263,9 +263,9 @@ private slots:
         QVERIFY2(!sim->stopped(), sim->stopped() ? sim->instability()->message().c_str() : "");
         const EnergyBalance e = sim->energy();
         // Known regression (issue 15, docs/physics-notes.md "Known gaps"): since the return sees
-        // the geometric part of the stress and C_L = 0.5, the coarse penetration's balance is
-        // 2.1 % at 500 m/s and 1.3 % at 1520 m/s (within 2 % and 1 % before); not yet traced.
-        if (scene == "penetration" && inelastic && (velocity == 500.0 || velocity == 1520.0))
+        // the geometric part of the stress and C_L = 0.5, the coarse penetration's balance at
+        // 1520 m/s is 1.3 % (within 1 % before); not yet traced.
+        if (scene == "penetration" && inelastic && velocity == 1520.0)
             QEXPECT_FAIL("", "energy balance of the coarse penetration above tolerance (issue 15)",
                          Continue);
         QVERIFY2(std::abs(e.relativeError()) < tolerance,

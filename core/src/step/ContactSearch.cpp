@@ -203,9 +203,10 @@ void Simulation::rebuildContacts() {
         cs.freshI.push_back(f.i);
         cs.freshJ.push_back(f.j);
     }
-    std::vector<double>* kept[9] = {&p.r,    &p.qi,   &p.qj, &p.sI, &p.sJ,
-                                    &p.tauI, &p.tauJ, &p.nx, &p.ny};
-    for (int f = 0; f < 9; ++f)
+    // What a contact carries over a rebuild (the applied tau for the friction work's trapezoid).
+    std::vector<double>* kept[step::kCarriedArrays] = {&p.r,    &p.qi,   &p.qj, &p.sI, &p.sJ,
+                                                       &p.tauI, &p.tauJ, &p.nx, &p.ny, &p.tau};
+    for (int f = 0; f < step::kCarriedArrays; ++f)
         cs.oldContact[f].assign(kept[f]->begin() + static_cast<std::ptrdiff_t>(base),
                                 kept[f]->end());
     cs.oldActive.assign(p.active.begin() + static_cast<std::ptrdiff_t>(base), p.active.end());
@@ -231,7 +232,7 @@ void Simulation::rebuildContacts() {
         p.hgI[k] = p.hgJ[k] = 0.0;
         if (cs.carried[c] >= 0) {
             const auto o = static_cast<std::size_t>(cs.carried[c]) - base;
-            for (int f = 0; f < 9; ++f) (*kept[f])[k] = cs.oldContact[f][o];
+            for (int f = 0; f < step::kCarriedArrays; ++f) (*kept[f])[k] = cs.oldContact[f][o];
             p.active[k] = cs.oldActive[o];
         } else { // a new contact, from the current geometry
             const double dx = step::wrap(automata.x[j] - automata.x[i], config.periodicWidth);

@@ -105,20 +105,26 @@ inline double brokenPairStress(const step::PairView& p, const step::AutomatonVie
     return capped;
 }
 
-// Coulomb friction of an unlinked pair: tau capped at mu |sigma|; returns the work of the
-// tangential force over the slip (velocity Verlet's trapezoid). A contact stores nothing
-// (energy()): what its tangential spring takes up before it slides is given back only while it
-// stays closed, and is lost when it opens.
-inline double applyFriction(const step::PairView& p, const MaterialModel& mi,
-                            const MaterialModel& mj, const ForceParams& c, std::size_t k,
-                            double sigma, double& tau) {
-    // The tangential force at the start of the step (the sides before this step's trial).
-    const double tauOld = tau - (mi.shearModulus * p.dGamI[k] + mj.shearModulus * p.dGamJ[k]);
-    const double f = laws::coulombFactor(tau, c.mu, sigma);
+// Coulomb friction of an unlinked pair (laws/Friction.hpp): its tangential stress, the spring
+// and the slip dashpot together, is capped at mu |sigma|; where it slides the springs of both
+// sides are scaled so that spring + dashpot sits on the cap. Returns the work of the tangential
+// force over the slip (velocity Verlet's trapezoid: the applied tau of the last step and this
+// one's). A contact stores nothing (energy()): what its tangential spring takes up before it
+// slides is given back only while it stays closed, and is lost when it opens.
+inline double applyFriction(const step::PairView& p, const ForceParams& c, std::size_t k,
+                            double sigma, double damp, double& tau) {
+    const double tauOld = p.tau[k];
+    const double f = laws::coulombFactor(tau + damp, c.mu, sigma);
     if (f != 1.0) {
-        p.tauI[k] *= f;
-        p.tauJ[k] *= f;
-        tau *= f;
+        // On the cap: tau_spring + damp = f (tau_spring + damp); the springs take the rest.
+        const double total = f * (tau + damp);
+        const double spring = total - damp;
+        const double g = tau != 0.0 ? spring / tau : 0.0;
+        p.tauI[k] *= g;
+        p.tauJ[k] *= g;
+        tau = total;
+    } else {
+        tau += damp;
     }
     return p.area[k] * 0.5 * (tauOld + tau) * p.slipRate[k] * c.dt;
 }
@@ -181,14 +187,16 @@ inline void assemble(const step::PairView& p, std::size_t k, double sigma, doubl
         } else if (!sigmaKnown) {
             sigma = central(p, a, c.manyBody, k, i, j);
         }
-        if (p.state[k] != PairState::Linked) {
-            if (k < c.lattice) sigma = brokenPairStress(p, a, mi, mj, k, i, j, sigma);
-            s.frictionWork += applyFriction(p, mi, mj, c, k, sigma, tau);
-        }
         const double damp = laws::slipDashpot(
             c.zeta, 0.5 * (c.impedance[a.material[i]] + c.impedance[a.material[j]]), p.slipRate[k]);
-        dashPower += damp * p.slipRate[k] * p.area[k];
-        tau += damp;
+        if (p.state[k] != PairState::Linked) {
+            // Friction, the dashpot within the Coulomb cap; its work is friction's.
+            if (k < c.lattice) sigma = brokenPairStress(p, a, mi, mj, k, i, j, sigma);
+            s.frictionWork += applyFriction(p, c, k, sigma, damp, tau);
+        } else {
+            dashPower += damp * p.slipRate[k] * p.area[k];
+            tau += damp;
+        }
         assemble(p, k, sigma, tau);
     }
     s.dashpotPower = dashPower;

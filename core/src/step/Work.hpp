@@ -103,6 +103,8 @@ inline void gatherPairForces(const P& p, const Incidence& inc, std::size_t k, do
     });
 }
 
+inline constexpr int kCarriedArrays = 10; // per-contact arrays a contact keeps over a rebuild
+
 // The contact search (step/ContactSearch.cpp): its cell grid, the candidates, the contacts found
 // and the scratch of a rebuild, sized once at initialise (the cell grid by the first search: it
 // grows only).
@@ -124,7 +126,7 @@ struct ContactSearchState {
     // Scratch of a rebuild: the new contacts, where each was before, the old contact block.
     std::vector<std::int32_t> freshI, freshJ;
     std::vector<std::int64_t> carried;
-    std::vector<double> oldContact[9];
+    std::vector<double> oldContact[kCarriedArrays];
     std::vector<std::uint8_t> oldActive;
 };
 

@@ -76,6 +76,7 @@ class tst_Penetration : public QObject {
 private slots:
     void perforatesAndErodes();
     void sameSeedSameBits();
+    void summaryIndependentOfOutputs();
     void straightWithoutScatterBentWithIt();
     void stageListIsComplete();
     void scatterDistributions_data();
@@ -97,7 +98,8 @@ void tst_Penetration::perforatesAndErodes() {
     // (At this coarse resolution the entry lip breaks off the plate; the 0.5 mm runs keep one.)
     QVERIFY(o.m.entryLipHeight >= 0.0);
     QVERIFY2(o.m.exitLipHeight > 1e-3, qPrintable(QString::number(o.m.exitLipHeight)));
-    QVERIFY2(std::abs(o.energyError) < 0.05, qPrintable(QString("energy balance error %1").arg(o.energyError)));
+    QVERIFY2(std::abs(o.energyError) < 0.05,
+             qPrintable(QString("energy balance error %1").arg(o.energyError)));
 }
 
 // docs/formulation.md 4.3: the seed is stored with the run, and the same seed gives the same
@@ -118,12 +120,14 @@ void tst_Penetration::sameSeedSameBits() {
 void tst_Penetration::straightWithoutScatterBentWithIt() {
     const Outcome straight = run(smallPenetration(false, 1));
     const Outcome bent = run(smallPenetration(true, 1));
-    qInfo("max lateral deflection: %.3g m without scatter, %.3g m with it", straight.m.maxLateralDeflection,
-          bent.m.maxLateralDeflection);
-    QVERIFY2(straight.m.maxLateralDeflection < 1e-5, qPrintable(QString::number(straight.m.maxLateralDeflection)));
+    qInfo("max lateral deflection: %.3g m without scatter, %.3g m with it",
+          straight.m.maxLateralDeflection, bent.m.maxLateralDeflection);
+    QVERIFY2(straight.m.maxLateralDeflection < 1e-5,
+             qPrintable(QString::number(straight.m.maxLateralDeflection)));
     QVERIFY(straight.m.maxLateralDeflectionInPlate <= straight.m.maxLateralDeflection);
     QVERIFY(bent.m.maxLateralDeflectionInPlate > 1e-4);
-    QVERIFY2(bent.m.maxLateralDeflection > 1e-4, qPrintable(QString::number(bent.m.maxLateralDeflection)));
+    QVERIFY2(bent.m.maxLateralDeflection > 1e-4,
+             qPrintable(QString::number(bent.m.maxLateralDeflection)));
 }
 
 void tst_Penetration::stageListIsComplete() {
@@ -131,8 +135,8 @@ void tst_Penetration::stageListIsComplete() {
     QStringList names;
     for (const auto& st : sim->stages) names << st.name;
     QCOMPARE(names, QStringList({"half_kick_drift", "contact_search", "pair_kinematics",
-                                 "automaton_volume", "pair_stress", "automaton_stress", "pair_forces",
-                                 "half_kick_boundaries"}));
+                                 "automaton_volume", "pair_stress", "automaton_stress",
+                                 "pair_forces", "half_kick_boundaries"}));
     QVERIFY(sim->config.plasticity && sim->config.fracture);
     SceneDesc elastic = smallPenetration(false, 1);
     elastic.solver.plasticity = false;
@@ -152,9 +156,11 @@ void tst_Penetration::stageListIsComplete() {
 void tst_Penetration::scatterDistributions_data() {
     QTest::addColumn<int>("kind");
     QTest::addColumn<double>("width");
-    QTest::addColumn<double>("sd");  // expected standard deviation of xi
-    QTest::newRow("uniform 0.1") << int(MaterialDesc::Scatter::Uniform) << 0.1 << 0.1 / std::sqrt(3.0);
-    QTest::newRow("normal 0.05") << int(MaterialDesc::Scatter::Normal) << 0.05 << 0.05 * 0.986; // 3-sigma cut
+    QTest::addColumn<double>("sd"); // expected standard deviation of xi
+    QTest::newRow("uniform 0.1") << int(MaterialDesc::Scatter::Uniform) << 0.1
+                                 << 0.1 / std::sqrt(3.0);
+    QTest::newRow("normal 0.05") << int(MaterialDesc::Scatter::Normal) << 0.05
+                                 << 0.05 * 0.986; // 3-sigma cut
     // Weibull modulus m: CV = sqrt(Gamma(1+2/m)/Gamma(1+1/m)^2 - 1)
     const double m = 12.0;
     const double cv = std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1);
@@ -184,8 +190,10 @@ void tst_Penetration::scatterDistributions() {
         n += 1;
     }
     const double mean = sum / n, measured = std::sqrt(sum2 / n - mean * mean);
-    QVERIFY2(std::abs(mean - 1.0) < 3.0 * sd / std::sqrt(n) + 1e-3, qPrintable(QString::number(mean)));
-    QVERIFY2(std::abs(measured / sd - 1.0) < 0.1, qPrintable(QString("sd %1, expected %2").arg(measured).arg(sd)));
+    QVERIFY2(std::abs(mean - 1.0) < 3.0 * sd / std::sqrt(n) + 1e-3,
+             qPrintable(QString::number(mean)));
+    QVERIFY2(std::abs(measured / sd - 1.0) < 0.1,
+             qPrintable(QString("sd %1, expected %2").arg(measured).arg(sd)));
 }
 
 // Several plates with a gap (spaced armour) and an oblique rod: the rod perforates both thin
@@ -208,7 +216,8 @@ void tst_Penetration::spacedArmourAndObliquity() {
     const std::uint16_t rod = static_cast<std::uint16_t>(s.penetration.plates.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
         if (a.body[k] != rod) continue;
-        QVERIFY(std::abs(a.vx[k] - 1520.0 * 0.5) < 1e-9 && std::abs(a.vy[k] + 1520.0 * std::sqrt(0.75)) < 1e-9);
+        QVERIFY(std::abs(a.vx[k] - 1520.0 * 0.5) < 1e-9 &&
+                std::abs(a.vy[k] + 1520.0 * std::sqrt(0.75)) < 1e-9);
     }
     const Outcome oblique = run(s);
     QVERIFY(!oblique.stopped);
@@ -253,10 +262,38 @@ void tst_Penetration::absorbingEdgesReflectLess() {
     double e0Free, e0Abs;
     const double freeEdges = plateEnergy(EdgeDesc::Kind::Free, e0Free);
     const double absorbing = plateEnergy(EdgeDesc::Kind::Absorbing, e0Abs);
-    qInfo("plate energy after the pulse reached the edges: free %.3g of %.3g J, absorbing %.3g of %.3g J",
+    qInfo("plate energy after the pulse reached the edges: free %.3g of %.3g J, absorbing %.3g of "
+          "%.3g J",
           freeEdges, e0Free, absorbing, e0Abs);
     QVERIFY(freeEdges > 0.8 * e0Free);
     QVERIFY(absorbing < 0.5 * e0Abs);
+}
+
+// Issue 15: every measured value of summary.json is the same whether or not files are written (the
+// largest deflection was taken from history rows only when history.csv was written). Wall-clock
+// values aside.
+void tst_Penetration::summaryIndependentOfOutputs() {
+    SceneDesc s = coarsePenetration();
+    s.solver.endTime = 20e-6;
+    const RunReport bare = runScene(s, {});
+    QTemporaryDir dir;
+    RunOptions files;
+    files.outDir = dir.filePath("out").toStdString();
+    const RunReport written = runScene(s, files);
+    QCOMPARE(bare.status, written.status);
+    int compared = 0;
+    for (const auto& [key, value] : written.summary.items()) {
+        if (key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds")
+            continue;
+        QVERIFY2(bare.summary.contains(key), key.c_str());
+        QVERIFY2(bare.summary.at(key) == value,
+                 qPrintable(QString("%1: %2 without files, %3 with them")
+                                .arg(key.c_str(), bare.summary.at(key).dump().c_str(),
+                                     value.dump().c_str())));
+        ++compared;
+    }
+    QVERIFY(compared > 10);
+    QVERIFY(written.summary.at("max_lateral_deflection").get<double>() > 0.0);
 }
 
 QTEST_APPLESS_MAIN(tst_Penetration)

@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kResultFiles[] = {"summary.json", "history.csv", "profiles.csv", "automata.csv",
-                                        "scene.json"};
+constexpr const char* kResultFiles[] = {"summary.json", "history.csv", "profiles.csv",
+                                        "automata.csv", "scene.json"};
 
 // A text file written under NAME.partial and renamed to NAME by commit(): a file with its final
 // name is always complete.
@@ -65,11 +65,15 @@ void writeWholeFile(const fs::path& path, const std::string& text) {
 }
 
 void summarizeEnergy(nlohmann::json& s, const EnergyBalance& e) {
-    s["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
-                   {"viscous_dissipation", e.viscous}, {"plastic_dissipation", e.plastic},
-                   {"fracture_dissipation", e.fracture}, {"friction_dissipation", e.friction},
+    s["energy"] = {{"kinetic", e.kinetic},
+                   {"elastic", e.elastic},
+                   {"viscous_dissipation", e.viscous},
+                   {"plastic_dissipation", e.plastic},
+                   {"fracture_dissipation", e.fracture},
+                   {"friction_dissipation", e.friction},
                    {"edge_damping", e.damping},
-                   {"boundary_work", e.boundaryWork}, {"initial", e.initial}};
+                   {"boundary_work", e.boundaryWork},
+                   {"initial", e.initial}};
     s["energy_balance_error"] = e.relativeError();
 }
 
@@ -109,13 +113,16 @@ public:
         }
     }
     SceneRecorder& recorder() { return series_.recorder(); }
-    // A row of the state now, once per step.
+    // A row of the state now, once per step: sampled on the history's cadence whether or not
+    // history.csv is written, so that what the recorder measures from its rows (the penetration's
+    // largest deflection) does not depend on the outputs asked for.
     void historyRow(const Simulation& sim) {
-        if (!history_.isOpen() || lastRowStep_ == sim.steps()) return;
+        if (lastRowStep_ == sim.steps()) return;
         lastRowStep_ = sim.steps();
         lastEnergy_ = sim.energy();
         row_.clear();
         series_.sample(sim, row_);
+        if (!history_.isOpen()) return;
         series_.writeRow(history_.get(), row_.data());
         std::fputc('\n', history_.get());
     }
@@ -160,8 +167,11 @@ void summarizeRun(RunReport& report, const SceneDesc& scene, const Simulation& s
         const Instability& in = *sim.instability();
         s["status"] = "unstable";
         s["message"] = report.message;
-        s["instability"] = {{"automaton", in.automaton}, {"time", in.time}, {"step", in.step},
-                            {"quantity", in.quantity}, {"value", in.value}};
+        s["instability"] = {{"automaton", in.automaton},
+                            {"time", in.time},
+                            {"step", in.step},
+                            {"quantity", in.quantity},
+                            {"value", in.value}};
     } else {
         s["status"] = "completed";
     }
@@ -199,7 +209,8 @@ void prepareOutputDir(const std::string& outDir, bool overwrite) {
                                 "); pass --overwrite to replace them, or choose another directory");
     }
     fs::create_directories(dir, ec);
-    if (ec) throw RunSetupError("--out " + outDir + ": cannot create the directory: " + ec.message());
+    if (ec)
+        throw RunSetupError("--out " + outDir + ": cannot create the directory: " + ec.message());
     // The old summary goes first, so that nothing in the directory looks complete mid-run.
     for (const char* name : kResultFiles) fs::remove(dir / name, ec);
 }
@@ -262,7 +273,8 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         if (sim->time() >= nextHistory) {
             records.historyRow(*sim);
             nextHistory += scene.output.historyInterval;
-            if (nextHistory <= sim->time()) nextHistory = sim->time() + scene.output.historyInterval;
+            if (nextHistory <= sim->time())
+                nextHistory = sim->time() + scene.output.historyInterval;
         }
         records.profilesDue(*sim);
         if (!warned && !sim->cappedWarning().empty()) {
@@ -287,8 +299,7 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
 
     if (files) {
         records.commit();
-        if (sceneKind(scene.type).twoD && !brokenState)
-            writeAutomata(dir / "automata.csv", *sim);
+        if (sceneKind(scene.type).twoD && !brokenState) writeAutomata(dir / "automata.csv", *sim);
         writeWholeFile(dir / "summary.json", s.dump(2) + "\n");
     }
     return report;

@@ -15,6 +15,8 @@
 #include "LivePlot.hpp"
 #include "MainWindow.hpp"
 #include "MaterialEditor.hpp"
+#include "MeasurePanel.hpp"
+#include "MeasureTool.hpp"
 #include "OffscreenRenderer.hpp"
 #include "ResultsPanel.hpp"
 #include "RunController.hpp"
@@ -147,6 +149,7 @@ private slots:
     void helpMenuAndShortcuts();
     void colourRangeModes();
     void formKeepsItsChoicesNameAndWarnings();
+    void rulerAndLineProfile();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -1699,6 +1702,82 @@ void tst_Gui::formKeepsItsChoicesNameAndWarnings() {
     } else {
         QCOMPARE(run()->state(), RunState::Unstable); // said in red anyway
     }
+}
+
+// Measuring: with the ruler on, a drag in the view from one automaton's centre to another's draws
+// a segment as long as their distance (to the pixel); the profile samples the shown field along
+// it, each sample inside a disc reading that automaton's value (checked against a search of every
+// automaton), and exports as CSV with the same numbers. The drag moved no camera.
+void tst_Gui::rulerAndLineProfile() {
+    type("solver.end_time", "6"); // us: the wave is half way along the chain
+    QSignalSpy ended(run(), &RunController::runEnded);
+    QVERIFY(window_->startRun());
+    QVERIFY(waitFor([&] { return ended.count() == 1; }));
+    VtkView* view = window_->viewPanel()->view();
+    const long frames = view->framesPainted();
+    view->update();
+    QVERIFY(waitFor([&] { return view->framesPainted() > frames; }));
+    MeasureTool* tool = window_->viewPanel()->measureTool();
+    auto* mode = window_->findChild<QPushButton*>("measureMode");
+    QVERIFY(mode && tool && !tool->active());
+    mode->click();
+    QVERIFY(tool->active());
+    const Snapshot& s = snap();
+    const std::size_t i = 10, j = 80;
+    const QPoint from = view->toWidget(QPointF(s.x[i], s.y[i])).toPoint();
+    const QPoint to = view->toWidget(QPointF(s.x[j], s.y[j])).toPoint();
+    QSignalSpy cameraMoves(view, &VtkView::cameraMoved);
+    drag(view, from, to - from);
+    QCOMPARE(cameraMoves.count(), 0);
+    QVERIFY(tool->hasSegment());
+    const double perPx = view->worldPerPixel();
+    const double want = std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]);
+    QVERIFY2(std::abs(tool->length() - want) <= 2.0 * perPx,
+             qPrintable(QString("%1 m, expected %2 m").arg(tool->length()).arg(want)));
+    MeasurePanel* m = window_->measurePanel();
+    QVERIFY2(m->text().contains(QString("length %1 mm").arg(tool->length() * 1e3, 0, 'g', 4)),
+             qPrintable(m->text()));
+    const auto& profile = m->profile();
+    QCOMPARE(profile.size(), std::size_t(MeasurePanel::kSamples));
+    const auto& p = s.field(Field::Pressure);
+    int inside = 0;
+    for (const ProfilePoint& q : profile) {
+        int best = -1;
+        double bestD2 = 0;
+        for (std::size_t k = 0; k < s.automata(); ++k) {
+            const double dx = s.x[k] - q.x, dy = s.y[k] - q.y, r = s.radius[k];
+            const double d2 = dx * dx + dy * dy;
+            if (d2 <= r * r && (best < 0 || d2 < bestD2)) best = static_cast<int>(k), bestD2 = d2;
+        }
+        if (best < 0) {
+            QVERIFY(std::isnan(q.value));
+            continue;
+        }
+        QCOMPARE(q.value, static_cast<double>(p[static_cast<std::size_t>(best)]));
+        ++inside;
+    }
+    QVERIFY2(inside > MeasurePanel::kSamples / 2, qPrintable(QString::number(inside)));
+    double lo = 1e300, hi = -1e300;
+    for (const ProfilePoint& q : profile)
+        if (std::isfinite(q.value)) lo = std::min(lo, q.value), hi = std::max(hi, q.value);
+    QVERIFY(hi - lo > 1e8); // the wave front is on the line
+
+    QString error;
+    const QString csv = dir_.filePath("profile.csv");
+    QVERIFY2(m->exportCsv(csv, &error), qPrintable(error));
+    const QStringList rows = readCsv(csv);
+    QCOMPARE(rows.size(), static_cast<qsizetype>(profile.size() + 1));
+    QVERIFY2(rows.front().startsWith("Distance from A (mm),Pressure (GPa)"), qPrintable(rows.front()));
+    for (std::size_t k = 0; k < profile.size(); k += 9) {
+        const QStringList cells = rows[static_cast<qsizetype>(k + 1)].split(',');
+        QVERIFY(close(cells[0].toDouble(), profile[k].distance * 1e3, 1e-8));
+        if (std::isfinite(profile[k].value))
+            QVERIFY(close(cells[1].toDouble(), profile[k].value * 1e-9, 1e-8));
+        else
+            QVERIFY(cells[1].isEmpty());
+    }
+    mode->click();
+    QVERIFY(!tool->active());
 }
 
 int main(int argc, char** argv) {

@@ -34,6 +34,8 @@ add_library(mca_ui STATIC
   FileDialogs.cpp
   ExportCommands.cpp
   HelpMenu.cpp
+  MeasureTool.cpp
+  MeasurePanel.cpp
   CsvExport.cpp
   MainWindow.cpp
   LiveBench.cpp

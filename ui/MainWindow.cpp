@@ -7,12 +7,14 @@
 #include "HelpMenu.hpp"
 #include "LivePlot.hpp"
 #include "MaterialEditor.hpp"
+#include "MeasurePanel.hpp"
 #include "ResultsPanel.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
 #include "SceneDocument.hpp"
 #include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
+#include "SequenceExport.hpp"
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
 
@@ -253,6 +255,12 @@ void MainWindow::buildDocks() {
     resultsDock->setObjectName("resultsDock");
     resultsDock->setWidget(results_);
     splitDockWidget(bottom, resultsDock, Qt::Horizontal);
+    measure_ = new MeasurePanel(view_, this);
+    auto* measureDock = new QDockWidget(tr("Measure"), this);
+    measureDock->setObjectName("measureDock");
+    measureDock->setWidget(measure_);
+    tabifyDockWidget(resultsDock, measureDock);
+    resultsDock->raise();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -389,6 +397,7 @@ void MainWindow::updatePreview() {
         view_->showSnapshot(preview_.get());
     else
         view_->clear();
+    measure_->refresh();
     view_->handles()->setScene(scene);
     view_->view()->update();
 }
@@ -401,6 +410,7 @@ void MainWindow::onSnapshot() {
     runPanel_->showProgress(*s);
     plot_->update(run_->history());
     results_->showRun(run_->scene(), run_->history(), s);
+    measure_->refresh(true);
 }
 
 void MainWindow::onRunEnded(RunState state, const QString& message) {
@@ -512,8 +522,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
         return;
     }
     writeSettings();
-    delete exports_; // cancels an image sequence: stops its solver thread
-    exports_ = nullptr;
+    if (SequenceExporter* seq = exports_->sequenceExporter())
+        seq->cancel(); // stops its solver thread
     view_->clear();
     run_->discard(); // stops the solver and joins its thread before the window goes
     e->accept();

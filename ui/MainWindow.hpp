@@ -43,6 +43,7 @@ class RunPanel;
 class ViewPanel;
 class LivePlot;
 class ResultsPanel;
+class MeasurePanel;
 class OffscreenRenderer;
 class SequenceExporter;
 class ExportCommands;
@@ -112,6 +113,7 @@ public:
     RunPanel* runPanel() const { return runPanel_; }
     LivePlot* livePlot() const { return plot_; }
     ResultsPanel* resultsPanel() const { return results_; }
+    MeasurePanel* measurePanel() const { return measure_; }
     // The renderer of the last image export (null before the first), to locate what it drew.
     const OffscreenRenderer* imageExporter() const;
     // The window's actions by object name: "run", "pause", "resume", "step", "stop", "reset",
@@ -162,6 +164,7 @@ private:
     ViewPanel* view_ = nullptr;
     LivePlot* plot_ = nullptr;
     ResultsPanel* results_ = nullptr;
+    MeasurePanel* measure_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     ExportCommands* exports_ = nullptr;
     Asker asker_;

@@ -1,6 +1,7 @@
 // ViewPanel: controls, the snapshot-to-layer update, and the hover readout.
 #include "ViewPanel.hpp"
 
+#include "MeasureTool.hpp"
 #include "SceneHandles.hpp"
 #include "VtkView.hpp"
 
@@ -119,7 +120,8 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
     view_->setObjectName("vtkView");
     layer_ = std::make_unique<AutomataLayer>(view_->renderer());
     handles_ = std::make_unique<SceneHandles>(view_->renderer());
-    view_->setDragHandler(handles_.get());
+    measure_ = std::make_unique<MeasureTool>(view_->renderer(), handles_.get());
+    view_->setDragHandler(measure_.get());
     connect(handles_.get(), &SceneHandles::dragMoved, view_, qOverload<>(&QWidget::update));
     layout->addWidget(view_, 1);
     readout_ = new QLabel(this);
@@ -135,6 +137,7 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
         if (follow_) layer_->fitCamera(w, h);
         layer_->updateAnnotations(w, h);
         handles_->updateOverlay(view_->worldPerPixel());
+        measure_->updateOverlay(view_->worldPerPixel());
     });
     connect(view_, &VtkView::cameraMoved, this, [this] { follow_ = false; });
     clock_.start();
@@ -153,6 +156,7 @@ ViewPanel::ViewPanel(QWidget* parent) : QWidget(parent) {
 
 ViewPanel::~ViewPanel() {
     view_->setDragHandler(nullptr);
+    measure_.reset();
     handles_.reset();
 }
 

@@ -49,6 +49,7 @@ class QLineEdit;
 
 namespace mca::ui {
 
+class MeasureTool;
 class SceneHandles;
 class VtkView;
 
@@ -61,6 +62,10 @@ public:
 
     VtkView* view() const { return view_; }
     SceneHandles* handles() const { return handles_.get(); }
+    // The ruler (MeasurePanel switches it on); off, left drags go to the handles.
+    MeasureTool* measureTool() const { return measure_.get(); }
+    // The snapshot shown (the run's or the preview's), or null.
+    const Snapshot* snapshot() const { return snapshot_; }
     // Text shown instead of the time label ("" restores the time label).
     void setCaption(const QString& caption);
     // A line above the view ("" hides it), e.g. that the results are out of date.
@@ -116,6 +121,7 @@ private:
     VtkView* view_ = nullptr;
     std::unique_ptr<AutomataLayer> layer_;
     std::unique_ptr<SceneHandles> handles_; // before the view's renderer goes, like layer_
+    std::unique_ptr<MeasureTool> measure_;  // the view's drag handler; before handles_ goes
     QComboBox* fieldCombo_ = nullptr;
     QCheckBox* autoRange_ = nullptr;
     QCheckBox* overRun_ = nullptr;

@@ -36,6 +36,7 @@ add_library(mca_ui STATIC
   HelpMenu.cpp
   MeasureTool.cpp
   MeasurePanel.cpp
+  ScenePreview.cpp
   CsvExport.cpp
   MainWindow.cpp
   LiveBench.cpp

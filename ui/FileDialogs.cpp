@@ -34,6 +34,21 @@ void rememberDirectory(FileKind kind, const QString& path) {
     QSettings().setValue(key(kind), info.isDir() ? info.absoluteFilePath() : info.absolutePath());
 }
 
+QStringList recentFiles() {
+    return QSettings().value("recentFiles").toStringList();
+}
+
+void rememberRecentFile(const QString& path) {
+    constexpr int kMaxRecentFiles = 8;
+    QStringList files = recentFiles();
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    files.removeAll(absolute);
+    files.prepend(absolute);
+    while (files.size() > kMaxRecentFiles) files.removeLast();
+    QSettings().setValue("recentFiles", files);
+    rememberDirectory(FileKind::Scene, absolute);
+}
+
 QString withSuffix(const QString& path, const QString& suffix) {
     if (path.isEmpty() || suffix.isEmpty() || !QFileInfo(path).suffix().isEmpty()) return path;
     return path + "." + suffix;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <QString>
+#include <QStringList>
 
 class QFileDialog;
 class QWidget;
@@ -24,6 +25,10 @@ QString documentsDirectory();
 QString dialogDirectory(FileKind kind);
 // Remembers the folder of `path` for the next dialog of `kind`.
 void rememberDirectory(FileKind kind, const QString& path);
+// The recent scene files (QSettings "recentFiles", newest first, at most 8); remembering one also
+// remembers its folder for the scene dialogs.
+QStringList recentFiles();
+void rememberRecentFile(const QString& path);
 // `path` with ".suffix" appended when its file name has no extension.
 QString withSuffix(const QString& path, const QString& suffix);
 

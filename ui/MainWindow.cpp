@@ -14,6 +14,7 @@
 #include "SceneDocument.hpp"
 #include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
+#include "ScenePreview.hpp"
 #include "SequenceExport.hpp"
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
@@ -24,7 +25,6 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
-#include <QLocale>
 #include <QMenuBar>
 #include <QScrollArea>
 #include <QSettings>
@@ -34,11 +34,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
-#include "mca/Measures.hpp"
-#include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
-#include "mca/SceneKind.hpp"
-#include "mca/Simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -46,12 +42,7 @@
 namespace mca::ui {
 
 namespace {
-constexpr int kMaxRecentFiles = 8;
 const char* const kSceneFilter = "Scene files (*.json);;All files (*)";
-
-QString groupedNumber(double v) {
-    return QLocale::c().toString(static_cast<qlonglong>(std::llround(v))).replace(',', ' ');
-}
 } // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -358,40 +349,7 @@ void MainWindow::updatePreview() {
     previewTimer_.stop();
     if (run_->hasRun()) return; // the view shows the run
     const SceneDesc* scene = doc_->scene();
-    previewShown_ = false;
-    if (!scene) {
-        previewText_ = tr("Scene preview: fix the scene first");
-        view_->handles()->setScene(nullptr);
-        view_->clear();
-        view_->setCaption(previewText_);
-        return;
-    }
-    const double estimate = sceneKind(scene->type).estimate(*scene).automata;
-    if (estimate > kMaxPreviewAutomata) {
-        previewText_ = tr("Scene preview: about %1 automata, too many to preview")
-                           .arg(groupedNumber(estimate));
-    } else {
-        try {
-            const auto sim = buildSimulation(*scene);
-            fillSnapshot(*sim, *preview_, FieldMask::all());
-            preview_->endTime = scene->solver.endTime;
-            preview_->state = RunState::Starting;
-            const double steps = std::ceil(estimatedSteps(*scene, *sim));
-            const double work = steps * static_cast<double>(sim->automata.size());
-            const double rate = QSettings().value("run/automatonStepsPerSecond", 0.0).toDouble();
-            previewText_ =
-                tr("Scene preview: %1 automata, dt = %2, about %3 steps (%4 "
-                   "automaton-steps%5)")
-                    .arg(groupedNumber(static_cast<double>(sim->automata.size())),
-                         formatTime(sim->dt()), groupedNumber(steps), QString::number(work, 'g', 3),
-                         rate > 0 ? tr(", about %1 at the last run's speed")
-                                        .arg(formatDuration(work / rate))
-                                  : QString());
-            previewShown_ = true;
-        } catch (const std::exception& e) { // a valid scene the lattice cannot hold
-            previewText_ = tr("Scene preview: %1").arg(QString::fromStdString(e.what()));
-        }
-    }
+    previewText_ = buildScenePreview(scene, kMaxPreviewAutomata, *preview_, &previewShown_);
     view_->setCaption(previewText_);
     if (previewShown_)
         view_->showSnapshot(preview_.get());
@@ -445,31 +403,9 @@ void MainWindow::onRunEnded(RunState state, const QString& message) {
     // results so far stay too: the last snapshot, the plots and the series, to inspect and export.
     if (state == RunState::Unstable || state == RunState::Failed)
         runPanel_->setMessage(text, true);
-    else if (const QString warning = runWarning(message); !warning.isEmpty())
+    else if (const QString warning = runEndWarning(message, run_->history()); !warning.isEmpty())
         runPanel_->setMessage(warning, false);
     updateActions();
-}
-
-// What a run that ended normally should still say: the shock adiabat's capped branch (explained),
-// a deformation past 100 % (the driven end went through the specimen).
-QString MainWindow::runWarning(const QString& message) const {
-    QStringList out;
-    if (message.contains("capped branch"))
-        out << tr("Warning: automata were compressed into the shock adiabat's capped branch "
-                  "(past b eps ~ -0.62 its stiffness is capped, docs/formulation.md 2.3); the "
-                  "law does not describe them there, so results near them are approximate. %1")
-                   .arg(message);
-    const SeriesHistory& h = run_->history();
-    const int c = h.column("deformation");
-    if (c >= 0 && h.rowCount() > 0) {
-        const double last = h.at(h.rowCount() - 1, static_cast<std::size_t>(c));
-        if (last > 1.0)
-            out << tr("Warning: the deformation reached %1 %: the driven end has moved farther "
-                      "than the specimen was long, the automata are crushed through and the "
-                      "results are not physical.")
-                       .arg(last * 100.0, 0, 'f', 0);
-    }
-    return out.join(" ");
 }
 
 void MainWindow::updateActions() {
@@ -587,21 +523,14 @@ bool MainWindow::saveAsDialog() {
 }
 
 void MainWindow::addRecentFile(const QString& path) {
-    QSettings settings;
-    QStringList files = settings.value("recentFiles").toStringList();
-    const QString absolute = QFileInfo(path).absoluteFilePath();
-    files.removeAll(absolute);
-    files.prepend(absolute);
-    while (files.size() > kMaxRecentFiles) files.removeLast();
-    settings.setValue("recentFiles", files);
-    rememberDirectory(FileKind::Scene, absolute);
+    rememberRecentFile(path);
     updateRecentMenu();
 }
 
 void MainWindow::updateRecentMenu() {
     if (!recentMenu_) return;
     recentMenu_->clear();
-    const QStringList files = QSettings().value("recentFiles").toStringList();
+    const QStringList files = recentFiles();
     for (const QString& f : files)
         recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openScene(f); })
             ->setToolTip(f);

@@ -138,7 +138,6 @@ private:
     void onSnapshot();
     void onRunEnded(RunState state, const QString& message);
     void onDocumentReplaced();
-    QString runWarning(const QString& message) const;
     void discardRun();
     void updateOutOfDate();
     void updateActions();

@@ -17,10 +17,31 @@ namespace {
 constexpr int kBarSteps = 1000;
 }
 
+QString runEndWarning(const QString& message, const SeriesHistory& h) {
+    QStringList out;
+    if (message.contains("capped branch"))
+        out << QObject::tr("Warning: automata were compressed into the shock adiabat's capped "
+                           "branch (past b eps ~ -0.62 its stiffness is capped, "
+                           "docs/formulation.md 2.3); the law does not describe them there, so "
+                           "results near them are approximate. %1")
+                   .arg(message);
+    const int c = h.column("deformation");
+    if (c >= 0 && h.rowCount() > 0) {
+        const double last = h.at(h.rowCount() - 1, static_cast<std::size_t>(c));
+        if (last > 1.0)
+            out << QObject::tr("Warning: the deformation reached %1 %: the driven end has moved "
+                               "farther than the specimen was long, the automata are crushed "
+                               "through and the results are not physical.")
+                       .arg(last * 100.0, 0, 'f', 0);
+    }
+    return out.join(" ");
+}
+
 QString formatDuration(double s) {
     if (!std::isfinite(s) || s < 0) return "?";
     const auto t = static_cast<long long>(std::llround(s));
-    if (t >= 3600) return QString("%1 h %2 min").arg(t / 3600).arg((t / 60) % 60, 2, 10, QChar('0'));
+    if (t >= 3600)
+        return QString("%1 h %2 min").arg(t / 3600).arg((t / 60) % 60, 2, 10, QChar('0'));
     if (t >= 60) return QString("%1 min %2 s").arg(t / 60).arg(t % 60, 2, 10, QChar('0'));
     return QString("%1 s").arg(t);
 }
@@ -65,7 +86,9 @@ void RunPanel::setMessage(const QString& text, bool problem) {
     message_->setVisible(!text.isEmpty());
 }
 
-QString RunPanel::message() const { return message_->property("fullText").toString(); }
+QString RunPanel::message() const {
+    return message_->property("fullText").toString();
+}
 
 void RunPanel::clearProgress() {
     bar_->setValue(0);
@@ -76,7 +99,9 @@ void RunPanel::clearProgress() {
     if (message_) setMessage(QString(), false);
 }
 
-QString RunPanel::stateText() const { return state_->text(); }
+QString RunPanel::stateText() const {
+    return state_->text();
+}
 
 void RunPanel::showProgress(const Snapshot& s) {
     const double frac = s.endTime > 0 ? std::clamp(s.time / s.endTime, 0.0, 1.0) : 0.0;

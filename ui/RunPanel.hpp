@@ -5,8 +5,8 @@
 // A run that ended badly (unstable, failed) leaves its message in a red label beside the progress
 // until the next run or Reset (setMessage).
 //
-// Object names: "progress" (the bar), "runState", "rate", "eta", "runMessage"; the buttons take their actions'
-// object names with a "button:" prefix.
+// Object names: "progress" (the bar), "runState", "rate", "eta", "runMessage"; the buttons take
+// their actions' object names with a "button:" prefix.
 #pragma once
 
 #include "mca/Snapshot.hpp"
@@ -39,6 +39,11 @@ private:
     QLabel* eta_ = nullptr;
     QLabel* message_ = nullptr;
 };
+
+// What a run that ended normally should still say ("" when nothing): the shock adiabat's capped
+// branch (from the runner's `message`, explained), a deformation past 100 % in `history` (the
+// driven end went through the specimen).
+QString runEndWarning(const QString& message, const SeriesHistory& history);
 
 // "1 h 02 min", "3 min 05 s", "12 s", "?" for an unknown duration, s.
 QString formatDuration(double seconds);

@@ -823,6 +823,10 @@ void tst_Gui::editSeveralPlates() {
     QTest::mouseClick(add, Qt::LeftButton);
     QCOMPARE(doc->value("penetration.plates").size(), std::size_t(2));
     QVERIFY(doc->isValid());
+    // The orientation the file leaves out shows its default, greyed, without being written.
+    QVERIFY(doc->value("penetration.plates.0.orientation").is_null());
+    QCOMPARE(edit("penetration.plates.0.orientation")->text(), QString());
+    QCOMPARE(edit("penetration.plates.0.orientation")->placeholderText(), QString("0"));
     QCOMPARE(doc->scene()->penetration.plates.size(), std::size_t(2));
     QVERIFY(edit("penetration.plates.1.thickness"));
     QVERIFY(edit("penetration.plates.1.gap"));

@@ -222,6 +222,8 @@ void ScenePanel::refresh() {
             }
             box->setCurrentIndex(index);
         } else if (auto* edit = qobject_cast<QLineEdit*>(row.editor)) {
+            // A field the file leaves out shows the default it runs with, greyed (not written).
+            edit->setPlaceholderText(v.is_null() ? text : QString());
             // Keep what the user typed when it reads as the same value (e.g. "0.50").
             if (parseFieldText(row.spec, edit->text()) != v) {
                 edit->setText(text);

@@ -46,7 +46,8 @@ std::pair<int, int> historyRows(const QString& dir) {
         ++rows;
         std::stringstream ss(line);
         std::string cell;
-        while (std::getline(ss, cell, ',')) bad += !std::isfinite(std::strtod(cell.c_str(), nullptr));
+        while (std::getline(ss, cell, ','))
+            bad += !std::isfinite(std::strtod(cell.c_str(), nullptr));
     }
     return {rows, bad};
 }
@@ -113,7 +114,8 @@ private slots:
         sim->initialise();
         for (int k = 0; k < 5 && !sim->stopped(); ++k) sim->step();
         QVERIFY(sim->stopped());
-        QCOMPARE(static_cast<int>(sim->instability()->kind), static_cast<int>(Instability::Kind::NonFinite));
+        QCOMPARE(static_cast<int>(sim->instability()->kind),
+                 static_cast<int>(Instability::Kind::NonFinite));
         QVERIFY(sim->instability()->automaton >= 0);
         QVERIFY2(sim->instability()->message().find("non-finite value") != std::string::npos &&
                      sim->instability()->quantity == "position (m)",
@@ -136,7 +138,8 @@ private slots:
             runScene(loadScene(dir + "specimen-too-small.json"), {});
             QFAIL("a specimen of 3 automata ran");
         } catch (const RunSetupError& e) {
-            QVERIFY2(std::string(e.what()).find("compression.width") != std::string::npos, e.what());
+            QVERIFY2(std::string(e.what()).find("compression.width") != std::string::npos,
+                     e.what());
         }
     }
 
@@ -195,10 +198,10 @@ private slots:
         QCOMPARE(bad, 0);
     }
 
-    // The energy balance of runs that plastically flow, break and rub: the dissipation of the radial
-    // return is booked as the work done at the returned stresses less the change of the stored
-    // energy, the tangential work over the arm's change from q0 is stored, and the friction of
-    // contacts is a category of its own. Before (the energy above the yield surface booked, the
+    // The energy balance of runs that plastically flow, break and rub: the dissipation of the
+    // radial return is booked as the work done at the returned stresses less the change of the
+    // stored energy, the tangential work over the arm's change from q0 is stored, and the friction
+    // of contacts is a category of its own. Before (the energy above the yield surface booked, the
     // rest unbooked): shear compression -3.2 %, normal compression at 500 m/s +0.62 %, the elastic
     // penetration -0.78 %, the 500 m/s penetration -2.7 % (`mca bench stability` failed it).
     // The contact law is conservative: its stress is the derivative of its energy density on every
@@ -214,13 +217,19 @@ private slots:
             QCOMPARE(m.contactStress(1e-3), 0.0);
             // Uniaxial strain: f(eps) + 4G eps/3, e.g. K eps + 4G eps/3 for a small strain.
             const double small = -1e-6;
-            QVERIFY(std::abs(m.contactStress(small) / (small * (m.response.K + 4.0 * m.shearModulus / 3.0)) - 1.0) < 1e-5);
-            for (double eps : {-1e-3, -0.05, -0.2, 0.8 * m.response.epsCap, 1.5 * m.response.epsCap}) {
+            QVERIFY(std::abs(m.contactStress(small) /
+                                 (small * (m.response.K + 4.0 * m.shearModulus / 3.0)) -
+                             1.0) < 1e-5);
+            for (double eps :
+                 {-1e-3, -0.05, -0.2, 0.8 * m.response.epsCap, 1.5 * m.response.epsCap}) {
                 const double h = 1e-4 * std::abs(eps); // W loses digits to cancellation below ~1e-3
                 const double dW = (m.contactEnergy(eps + h) - m.contactEnergy(eps - h)) / (2.0 * h);
                 QVERIFY2(std::abs(dW / m.contactStress(eps) - 1.0) < 1e-5,
                          qPrintable(QString("%1 at eps %2: dW/deps %3, stress %4")
-                                        .arg(m.name.c_str()).arg(eps).arg(dW).arg(m.contactStress(eps))));
+                                        .arg(m.name.c_str())
+                                        .arg(eps)
+                                        .arg(dW)
+                                        .arg(m.contactStress(eps))));
                 QVERIFY(m.contactEnergy(eps) > 0.0);
                 QVERIFY(m.contactStress(eps) < m.contactStress(0.5 * eps)); // monotone
             }
@@ -270,11 +279,29 @@ private slots:
                          Continue);
         QVERIFY2(std::abs(e.relativeError()) < tolerance,
                  qPrintable(QString("balance %1 (plastic %2 J, friction %3 J, E0 + W_b %4 J)")
-                                .arg(e.relativeError()).arg(e.plastic).arg(e.friction)
+                                .arg(e.relativeError())
+                                .arg(e.plastic)
+                                .arg(e.friction)
                                 .arg(e.initial + e.boundaryWork)));
         QVERIFY(e.plastic >= 0.0);
-        if (scene == "penetration") QVERIFY(e.friction > 0.0);
-        else QCOMPARE(e.friction, 0.0); // one body, no contacts
+        // Per automaton too: no return booked a negative dissipation (beyond round-off).
+        qInfo("side path share %g J of stored %g J; negative returns %lld (most negative %g)",
+              e.sidePath, e.elastic + e.sidePath, static_cast<long long>(sim->negativeReturns()),
+              sim->mostNegativeReturn());
+        // Known gap (issue 15): in the penetration some returns book a negative dissipation;
+        // counted and reported until traced.
+        if (scene == "penetration" && inelastic)
+            QEXPECT_FAIL("", "returns with a negative dissipation in the penetration (issue 15)",
+                         Continue);
+        QVERIFY2(sim->negativeReturns() == 0,
+                 qPrintable(QString("%1 returns booked a negative dissipation, the most %2 of "
+                                    "Omega0 Y^2/2G")
+                                .arg(sim->negativeReturns())
+                                .arg(sim->mostNegativeReturn())));
+        if (scene == "penetration")
+            QVERIFY(e.friction > 0.0);
+        else
+            QCOMPARE(e.friction, 0.0); // one body, no contacts
     }
 };
 

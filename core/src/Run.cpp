@@ -67,6 +67,7 @@ void writeWholeFile(const fs::path& path, const std::string& text) {
 void summarizeEnergy(nlohmann::json& s, const EnergyBalance& e) {
     s["energy"] = {{"kinetic", e.kinetic},
                    {"elastic", e.elastic},
+                   {"side_path", e.sidePath},
                    {"viscous_dissipation", e.viscous},
                    {"plastic_dissipation", e.plastic},
                    {"fracture_dissipation", e.fracture},

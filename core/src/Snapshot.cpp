@@ -212,7 +212,7 @@ void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) {
     values.push_back(sim.dt());
     recorder_->sample(sim, values);
     const EnergyBalance e = sim.energy();
-    values.insert(values.end(), {e.kinetic, e.elastic, e.dissipated(), e.boundaryWork,
+    values.insert(values.end(), {e.kinetic, e.elastic + e.sidePath, e.dissipated(), e.boundaryWork,
                                  e.relativeError(), static_cast<double>(sim.cappedAutomata())});
 }
 

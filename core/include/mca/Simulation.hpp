@@ -74,8 +74,11 @@ inline double sideEnergyDensity(double s, double tau, double shearModulus) {
 inline constexpr double kMaxSpeed = 1e6;
 
 struct EnergyBalance {
-    double kinetic = 0.0;      // J (per unit thickness where 2D)
-    double elastic = 0.0;      // J, stored in pair cells
+    double kinetic = 0.0; // J (per unit thickness where 2D)
+    double elastic = 0.0; // J, stored in pair cells: W(eps_v) and (s^2 + tau^2)/4G per side
+    // J, also stored, but integrated along the path: the work of s on the -eps_v/3 part of a side's
+    // strain and of tau over the arm's change (docs/physics-notes.md "Energy bookkeeping").
+    double sidePath = 0.0;
     double viscous = 0.0;      // J dissipated by the artificial viscosity so far
     double plastic = 0.0;      // J dissipated by plasticity so far (2D)
     double fracture = 0.0;     // J released by pairs switching to unlinked (2D)
@@ -83,7 +86,7 @@ struct EnergyBalance {
     double damping = 0.0;      // J removed at damped or absorbing edges (2D)
     double boundaryWork = 0.0; // J done on the system by prescribed-velocity automata so far
     double initial = 0.0;      // J, kinetic + elastic at t = 0
-    double mechanical() const { return kinetic + elastic; }
+    double mechanical() const { return kinetic + elastic + sidePath; }
     double dissipated() const { return viscous + plastic + fracture + friction + damping; }
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
     double relativeError() const;
@@ -170,6 +173,10 @@ public:
     void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;
     // Number of linked pairs switched to unlinked so far.
     std::int64_t brokenPairs() const { return brokenPairs_; }
+    // Radial returns so far whose booked dissipation was negative beyond round-off, and the most
+    // negative of them relative to Omega0 sigma_Y^2 / 2G (plastic dissipation >= 0 per automaton).
+    std::int64_t negativeReturns() const { return negativeReturns_; }
+    double mostNegativeReturn() const { return mostNegativeReturn_; }
     // Number of contact (non-lattice) pairs currently in the pair list.
     std::size_t contactPairs() const { return pairs.size() - latticePairs_; }
     void setLatticePairCount(std::size_t n) { latticePairs_ = n; }
@@ -243,7 +250,8 @@ private:
     // Parts of the 2D stages (their files in step/).
     void rebuildContacts(); // ContactSearch.cpp: the list from the found contacts
     bool contactGridUnusable(double spanCells); // ContactSearch.cpp: stops a runaway or a NaN
-    double returnDissipation(std::size_t k, double M, const double* shift) const; // AutomatonStress.cpp
+    double returnDissipation(std::size_t k, double M,
+                             const double* shift) const; // AutomatonStress.cpp
     void noteBrokenPairs(std::size_t block); // PairForces2D.cpp: the automaton side of broken pairs
 
     // Quiet automata (Config::skipQuiet; step/QuietSkip.cpp).
@@ -260,6 +268,8 @@ private:
     double stiffest1D_ = 0.0;         // the chain's max K'/rho over its cells at the last dt update
     std::int64_t brokenPairs_ = 0;
     std::size_t latticePairs_ = 0;
+    std::int64_t negativeReturns_ = 0;
+    double mostNegativeReturn_ = 0.0;
     // The running sums of the energy balance (its dissipation, boundary work and initial energy;
     // energy() adds the kinetic and elastic energy of the state), J.
     EnergyBalance ledger_;

@@ -134,7 +134,14 @@ void Simulation::stageAutomatonStress() {
                 if (!r.yielded) continue;
                 // Without a shift (sides in too few directions) the sides alone are scaled.
                 if (!sideShift(pairs, a, inc, k, g, r.factor, b)) b[0] = b[1] = b[2] = 0.0;
-                s.plasticWork += returnDissipation(k, r.factor, b);
+                const double w = returnDissipation(k, r.factor, b);
+                s.plasticWork += w;
+                // Plastic dissipation >= 0 per automaton, checked (beyond round-off).
+                const double scale = a.volume0[k] * yield * yield / (2.0 * m.shearModulus);
+                if (w < -1e-9 * scale) {
+                    ++s.negative;
+                    s.mostNegative = std::min(s.mostNegative, w / scale);
+                }
                 a.epsP[k] += r.dEpsP;
                 a.dxx[k] = r.factor * (a.dxx[k] - g.xx) + g.xx + b[0];
                 a.dyy[k] = r.factor * (a.dyy[k] - g.yy) + g.yy + b[1];
@@ -142,7 +149,12 @@ void Simulation::stageAutomatonStress() {
                 a.vonMises[k] = laws::vonMisesPlaneStrain(a.dxx[k], a.dyy[k], a.dxy[k]);
             }
         });
-    for (std::size_t b = 0; b < nb; ++b) ledger_.plastic += work_->plastic[b].plasticWork;
+    for (std::size_t b = 0; b < nb; ++b) {
+        const step::ReturnSums& s = work_->plastic[b];
+        ledger_.plastic += s.plasticWork;
+        negativeReturns_ += s.negative;
+        mostNegativeReturn_ = std::min(mostNegativeReturn_, s.mostNegative);
+    }
 }
 
 // What the radial return of automaton k (factor M) dissipates in this step, booked as the

@@ -21,7 +21,7 @@ double Simulation::drivenPower() const {
 
 EnergyBalance Simulation::energy() const {
     EnergyBalance e = ledger_;
-    e.kinetic = e.elastic = 0.0;
+    e.kinetic = e.elastic = e.sidePath = 0.0;
     const auto& a = automata;
     const double d = config.referenceSize;
     for (std::size_t k = 0; k < a.size(); ++k) {
@@ -60,7 +60,7 @@ EnergyBalance Simulation::energy() const {
             // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of s
             // on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain) and
             // that of tau over the arm's change from q0 (docs/physics-notes.md).
-            e.elastic += p.pathI[k] + p.pathJ[k];
+            e.sidePath += p.pathI[k] + p.pathJ[k];
         }
         e.elastic += hourglassEnergy() + contactEnergy();
     }

@@ -168,7 +168,9 @@ struct alignas(64) VolumeSums {
     std::int64_t firstCollapsed = -1;          // first automaton with eps_v <= -1
 };
 struct alignas(64) ReturnSums {
-    double plasticWork = 0.0; // J
+    double plasticWork = 0.0;  // J
+    std::int64_t negative = 0; // returns that booked a negative dissipation
+    double mostNegative = 0.0; // the most negative, relative to Omega0 sigma_Y^2 / 2G
 };
 struct alignas(64) ForceSums {
     double dashpotPower = 0.0;   // W

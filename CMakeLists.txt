@@ -34,6 +34,7 @@ find_package(Threads REQUIRED)
 set(MCA_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
 
 add_subdirectory(core)
+add_subdirectory(results)
 if(MCA_BUILD_GUI)
   add_subdirectory(ui)
 endif()

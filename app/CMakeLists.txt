@@ -2,7 +2,7 @@
 # benchmark suites (mca_bench, bench/) and its helpers (mca_cli, cli/), none of which links a GUI
 # library: it runs without a display.
 add_executable(mca mca_main.cpp)
-target_link_libraries(mca PRIVATE mca_core mca_bench mca_cli CLI11::CLI11)
+target_link_libraries(mca PRIVATE mca_core mca_results mca_bench mca_cli CLI11::CLI11)
 mca_set_warnings(mca)
 install(TARGETS mca RUNTIME DESTINATION bin)
 install(DIRECTORY ${MCA_RESOURCE_DIR}/scenes DESTINATION share/mca-studio)

@@ -2,6 +2,8 @@
 //
 //   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
 //           [--image FILE.png [--image-field NAME]]
+//   mca run [SCENE.json] --resume DIR      continue a stopped or killed run from its checkpoint
+//   mca export DIR [--vtp OUTDIR] [--xdmf]  results.h5 as VTK XML PolyData + .pvd, or its .xdmf
 //   mca validate SCENE.json [--set KEY=VALUE ...]
 //   mca bench [NAME] [--csv FILE] [--quick] [--out DIR]
 //
@@ -15,11 +17,15 @@
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
+#include "Results.hpp"
+
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -96,11 +102,38 @@ std::string joinTimes(const std::vector<double>& t) {
     return s + "]";
 }
 
-int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, const std::string& out,
+int cmdRun(std::string scenePath, std::vector<std::string> overrides, std::string out,
            bool overwrite, const std::vector<double>& profileTimes, const std::string& image,
-           const std::string& imageField) {
+           const std::string& imageField, const std::string& resumeDir) {
     if (!profileTimes.empty()) overrides.push_back("output.profile_times=" + joinTimes(profileTimes));
+    // --resume DIR: the run of DIR, from its newest checkpoint, with its own scene unless one is
+    // given (which must then be the same scene, resolved).
+    std::optional<mca::results::Checkpoint> checkpoint;
+    if (!resumeDir.empty()) {
+        if (!out.empty() && out != resumeDir) {
+            std::fprintf(stderr,
+                         "mca: --resume %s continues that run in that directory; "
+                         "--out %s cannot be another one\n",
+                         resumeDir.c_str(), out.c_str());
+            return kExitInvalid;
+        }
+        out = resumeDir;
+        if (scenePath.empty()) scenePath = resumeDir + "/scene.json";
+        checkpoint = mca::results::loadCheckpoint(resumeDir);
+    } else if (scenePath.empty()) {
+        std::fprintf(stderr, "mca: run: a scene file is required (or --resume DIR)\n");
+        return kExitInvalid;
+    }
     const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
+    if (checkpoint && checkpoint->sceneJson != mca::sceneToJson(scene)) {
+        std::fprintf(stderr,
+                     "mca: --resume %s: its checkpoint (%s, step %lld) is of another scene than "
+                     "%s; resume it with its own scene (%s/scene.json, the default)\n",
+                     resumeDir.c_str(), checkpoint->path.c_str(),
+                     static_cast<long long>(checkpoint->step), scenePath.c_str(),
+                     resumeDir.c_str());
+        return kExitInvalid;
+    }
     // --image: checked before the run (no long run for a picture that cannot be made), drawn by
     // mca-studio's offscreen mode after it (RunImage.hpp).
     mca::cli::ImageCheck imageCheck;
@@ -121,14 +154,30 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
     mca::RunOptions options;
     options.outDir = out;
     options.overwrite = overwrite;
+    std::unique_ptr<mca::results::ResultsWriter> writer;
+    if (!out.empty()) {
+        writer = std::make_unique<mca::results::ResultsWriter>(out);
+        options.output = writer.get();
+    }
+    if (checkpoint) {
+        options.resume = &checkpoint->image;
+        std::fprintf(stderr, "mca: resuming %s from %s: step %lld, t = %.6g s\n", out.c_str(),
+                     checkpoint->path.c_str(), static_cast<long long>(checkpoint->step),
+                     checkpoint->time);
+    }
     options.onProgress = [&](const mca::RunProgress& p) { printer(p); };
     options.onWarning = [&](const std::string& w) {
         printer.finish();
         std::fprintf(stderr, "%s\n", w.c_str());
     };
     const mca::RunReport report = mca::runScene(scene, options);
+    writer.reset(); // results.h5 closed
     if (report.status == mca::RunReport::Status::Completed) printer.completed();
     printer.finish();
+    if (!out.empty()) { // ParaView's view of results.h5, beside it
+        const std::string h5 = out + "/" + mca::results::kResultsFile;
+        mca::results::writeXdmf(h5, out + "/" + mca::results::kXdmfFile);
+    }
     const auto& s = report.summary;
     if (report.status == mca::RunReport::Status::Unstable) {
         std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), report.message.c_str());
@@ -161,6 +210,23 @@ int cmdRun(const std::string& scenePath, std::vector<std::string> overrides, con
     return renderImage(kExitOk);
 }
 
+int cmdExport(const std::string& dir, const std::string& vtpDir, bool xdmf) {
+    const std::string h5 = dir + "/" + mca::results::kResultsFile;
+    if (vtpDir.empty() && !xdmf) {
+        std::fprintf(stderr, "mca: export: say what to write: --vtp OUTDIR or --xdmf\n");
+        return kExitInvalid;
+    }
+    if (xdmf) {
+        mca::results::writeXdmf(h5, dir + "/" + mca::results::kXdmfFile);
+        std::printf("%s/%s\n", dir.c_str(), mca::results::kXdmfFile);
+    }
+    if (!vtpDir.empty()) {
+        const std::size_t n = mca::results::exportVtp(h5, vtpDir);
+        std::printf("%zu frames in %s (results.pvd)\n", n, vtpDir.c_str());
+    }
+    return kExitOk;
+}
+
 int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides) {
     const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
     const auto sim = mca::buildSimulation(scene);
@@ -183,13 +249,18 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "mca 0.1.0");
 
     std::string scenePath, outDir, csvPath, benchName, image, imageField = "pressure";
+    std::string resumeDir, exportDir, vtpDir;
+    bool xdmf = false;
     std::vector<std::string> overrides;
     std::vector<double> profileTimes;
     bool overwrite = false, quick = false;
     int threads = 0;
 
     CLI::App* run = app.add_subcommand("run", "Run a scene to its end time");
-    run->add_option("scene", scenePath, "Scene file (JSON)")->required();
+    run->add_option("scene", scenePath,
+                    "Scene file (JSON); with --resume, DIR/scene.json by default");
+    run->add_option("--resume", resumeDir,
+                    "Continue the run in DIR from its newest checkpoint (bit for bit)");
     run->add_option("--out", outDir, "Directory for scene.json, summary.json, history.csv");
     run->add_option("--set", overrides, "Override a scene field by dotted path: KEY=VALUE")
         ->allow_extra_args(false);
@@ -207,6 +278,11 @@ int main(int argc, char** argv) {
     validate->add_option("scene", scenePath, "Scene file (JSON)")->required();
     validate->add_option("--set", overrides, "Override a scene field by dotted path: KEY=VALUE")
         ->allow_extra_args(false);
+
+    CLI::App* exp = app.add_subcommand("export", "Export a run's results.h5 (ParaView, OVITO)");
+    exp->add_option("dir", exportDir, "Run directory (holding results.h5)")->required();
+    exp->add_option("--vtp", vtpDir, "Write VTK XML PolyData per frame and results.pvd here");
+    exp->add_flag("--xdmf", xdmf, "(Re)write DIR/results.xdmf");
 
     CLI::App* bench = app.add_subcommand("bench", "Run benchmark suites and print their tables");
     bench->add_option("name", benchName, "Suite: " + mca::bench::suiteNames() + " (default: all)");
@@ -237,7 +313,10 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
 
     try {
-        if (*run) return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes, image, imageField);
+        if (*run)
+            return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes, image, imageField,
+                          resumeDir);
+        if (*exp) return cmdExport(exportDir, vtpDir, xdmf);
         if (*validate) return cmdValidate(scenePath, overrides);
         if (*bench) {
             benchOptions.name = benchName;
@@ -247,6 +326,9 @@ int main(int argc, char** argv) {
             return mca::bench::run(benchOptions);
         }
     } catch (const mca::SceneError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitInvalid;
+    } catch (const mca::results::ResultsError& e) {
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;
     } catch (const mca::RunSetupError& e) {

@@ -10,6 +10,8 @@ add_library(mca_core
   src/SceneIO.cpp
   src/MaterialLibrary.cpp
   src/Simulation.cpp
+  src/SimulationState.cpp
+  src/StateArchive.cpp
   src/SceneBuilder.cpp
   src/ChainProbe.cpp
   src/PenetrationProbe.cpp
@@ -20,6 +22,7 @@ target_include_directories(mca_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mca_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                       OpenMP::OpenMP_CXX Threads::Threads)
+target_compile_definitions(mca_core PRIVATE MCA_VERSION="${PROJECT_VERSION}")
 if(MCA_EXPENSIVE_CHECKS)
   target_compile_definitions(mca_core PUBLIC MCA_EXPENSIVE_CHECKS=1)
 endif()

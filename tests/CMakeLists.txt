@@ -34,6 +34,9 @@ mca_add_test(tst_Stability LABEL core)
 mca_add_test(tst_Solver LABEL core)
 mca_add_test(tst_Golden LABEL core)
 mca_add_test(tst_Laws LABEL core)
+mca_add_test(tst_Results LABEL core)
+target_link_libraries(tst_Results PRIVATE mca_results)
+add_dependencies(tst_Results mca)
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (docs/architecture.md traps: a shown QOpenGLWidget crashes Qt 6.4 under

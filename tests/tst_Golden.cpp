@@ -115,6 +115,10 @@ void flatten(const json& j, const std::string& prefix, json& out) {
 json withoutDescriptions(json j) {
     if (j.is_object()) {
         j.erase("description");
+        // The cadence of results.h5 and its checkpoints, which reach no solver (tst_Results
+        // shows that frames leave the bits alone).
+        j.erase("frame_interval");
+        j.erase("checkpoint_interval");
         for (auto& v : j) v = withoutDescriptions(v);
     } else if (j.is_array()) {
         for (auto& v : j) v = withoutDescriptions(v);

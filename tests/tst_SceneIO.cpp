@@ -210,7 +210,7 @@ const std::vector<ObjectKeys> kAcceptedKeys = {
       "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
       "contact_skin", "hourglass", "seed", "capped_tangent_ratio", "max_steps", "exact_reference"}},
     {"solver.viscosity", {"quadratic", "linear", "shear"}},
-    {"output", {"history_interval", "profile_times"}},
+    {"output", {"history_interval", "frame_interval", "checkpoint_interval", "profile_times"}},
 };
 
 } // namespace

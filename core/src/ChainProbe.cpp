@@ -1,6 +1,8 @@
 // ChainProbe: recording and measurement of the chain's staircase and wave speed.
 #include "mca/ChainProbe.hpp"
 
+#include "mca/StateArchive.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -174,6 +176,19 @@ ChainMeasures ChainProbe::analyse() const {
         m.stairDurations.push_back(m.jumpTimes[k] - m.jumpTimes[k - 1]);
     if (!m.stairDurations.empty()) m.stairPeriod = m.stairDurations.front();
     return m;
+}
+
+} // namespace mca
+
+namespace mca {
+
+void ChainProbe::visitState(StateArchive& ar) {
+    ar("times", t_);
+    ar("stresses", s_);
+    ar("arrivals", arrival_);
+    ar("next", next_);
+    ar("previous_velocity", prevV_);
+    ar("previous_time", prevT_);
 }
 
 } // namespace mca

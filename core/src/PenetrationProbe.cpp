@@ -1,6 +1,8 @@
 // PenetrationProbe: rod velocity, length, depth, deflection, lips and perforation.
 #include "mca/PenetrationProbe.hpp"
 
+#include "mca/StateArchive.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -145,6 +147,15 @@ PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
     for (std::size_t k = 0; k < a.size(); ++k)
         if (member_[k]) m.exitLipHeight = std::max(m.exitLipHeight, bottom_ - (a.y[k] - 0.5 * d_));
     return m;
+}
+
+} // namespace mca
+
+namespace mca {
+
+void PenetrationProbe::visitState(StateArchive& ar) {
+    ar("max_deflection", maxDeflection_);
+    ar("max_deflection_in_plate", maxDeflectionInPlate_);
 }
 
 } // namespace mca

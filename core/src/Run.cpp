@@ -7,6 +7,7 @@
 #include "mca/SceneKind.hpp"
 #include "mca/Simulation.hpp"
 #include "mca/Snapshot.hpp"
+#include "mca/StateArchive.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <unistd.h>
 
 namespace mca {
 
@@ -42,6 +44,28 @@ public:
         partial_ += ".partial";
         f_ = std::fopen(partial_.c_str(), "w");
         if (!f_) throw RunSetupError("cannot write " + partial_.string());
+    }
+    // A resumed run: the partial file (or the final one of a run that got that far) cut back to
+    // its first `bytes` bytes, written on from there.
+    void reopen(const fs::path& finalPath, long bytes) {
+        final_ = finalPath;
+        partial_ = finalPath;
+        partial_ += ".partial";
+        std::error_code ec;
+        if (!fs::exists(partial_, ec) && fs::exists(final_, ec)) fs::rename(final_, partial_);
+        f_ = std::fopen(partial_.c_str(), "r+");
+        if (!f_)
+            throw RunSetupError("cannot resume: " + partial_.string() +
+                                " is missing or cannot be written");
+        if (ftruncate(fileno(f_), bytes) != 0 || std::fseek(f_, bytes, SEEK_SET) != 0)
+            throw RunSetupError("cannot resume: cannot cut " + partial_.string() + " back to " +
+                                std::to_string(bytes) + " bytes");
+    }
+    // Bytes written so far (flushed), for a checkpoint; -1 when not open.
+    long tell() {
+        if (!f_) return -1;
+        std::fflush(f_);
+        return std::ftell(f_);
     }
     bool isOpen() const { return f_ != nullptr; }
     std::FILE* get() { return f_; }
@@ -101,11 +125,13 @@ void writeAutomata(const fs::path& path, Simulation& sim) {
 // history row is sampled (so a recorder that samples at rows, the penetration's, sees none).
 class RunRecords {
 public:
-    RunRecords(const SceneDesc& scene, const Simulation& sim, const fs::path& dir, bool files)
+    RunRecords(const SceneDesc& scene, const Simulation& sim, const fs::path& dir, bool files,
+               bool resuming)
         : series_(scene, sim, static_cast<std::int64_t>(estimatedSteps(scene, sim))),
           lastEnergy_(sim.energy()), profileTimes_(scene.output.profileTimes) {
         std::sort(profileTimes_.begin(), profileTimes_.end());
         if (!files) return;
+        if (resuming) return; // visitState reopens the files
         history_.open(dir / "history.csv");
         std::fprintf(history_.get(), "%s\n", series_.header().c_str());
         if (!profileTimes_.empty() && recorder().profileHeader()) {
@@ -116,17 +142,20 @@ public:
     SceneRecorder& recorder() { return series_.recorder(); }
     // A row of the state now, once per step: sampled on the history's cadence whether or not
     // history.csv is written, so that what the recorder measures from its rows (the penetration's
-    // largest deflection) does not depend on the outputs asked for.
-    void historyRow(const Simulation& sim) {
-        if (lastRowStep_ == sim.steps()) return;
+    // largest deflection) does not depend on the outputs asked for. Returns whether a row was
+    // written to history.csv.
+    bool historyRow(const Simulation& sim) {
+        if (lastRowStep_ == sim.steps()) return false;
         lastRowStep_ = sim.steps();
         lastEnergy_ = sim.energy();
         row_.clear();
         series_.sample(sim, row_);
-        if (!history_.isOpen()) return;
+        if (!history_.isOpen()) return false;
         series_.writeRow(history_.get(), row_.data());
         std::fputc('\n', history_.get());
+        return true;
     }
+    const std::vector<std::string>& columns() const { return series_.columns(); }
     // The profiles whose time has come.
     void profilesDue(const Simulation& sim) {
         while (nextProfile_ < profileTimes_.size() && sim.time() >= profileTimes_[nextProfile_]) {
@@ -137,6 +166,30 @@ public:
     // The energy balance of the last row, a state known to be whole (for the summary of a run
     // stopped by a non-finite value, whose state is then half-updated).
     const EnergyBalance& lastEnergy() const { return lastEnergy_; }
+    // The row just written (historyRow), for the results file.
+    const std::vector<double>& lastRow() const { return row_; }
+    std::int64_t lastRowStep() const { return lastRowStep_; }
+    // What the records keep between steps, and where their files stand, for a checkpoint. On
+    // load the files are cut back to where they stood.
+    void visitState(StateArchive& ar, const fs::path& dir) {
+        {
+            StateArchive::Scope s(ar, "recorder");
+            recorder().visitState(ar);
+        }
+        StateArchive::Scope s(ar, "records");
+        ar("last_row_step", lastRowStep_);
+        ar("next_profile", nextProfile_);
+        {
+            StateArchive::Scope e(ar, "last_energy");
+            visitEnergyBalance(ar, lastEnergy_);
+        }
+        std::int64_t historyBytes = history_.tell(), profileBytes = profiles_.tell();
+        ar("history_bytes", historyBytes);
+        ar("profile_bytes", profileBytes);
+        if (ar.saving()) return;
+        if (historyBytes >= 0) history_.reopen(dir / "history.csv", historyBytes);
+        if (profileBytes >= 0) profiles_.reopen(dir / "profiles.csv", profileBytes);
+    }
     void commit() {
         history_.commit();
         profiles_.commit();
@@ -196,6 +249,81 @@ void summarizeRun(RunReport& report, const SceneDesc& scene, const Simulation& s
     s["seed"] = scene.solver.seed;
 }
 
+// The frame of the state now: the fields of automata.csv, float32.
+FrameData captureFrame(Simulation& sim) {
+    const Automata& a = sim.automata;
+    const std::size_t n = a.size();
+    FrameData f;
+    f.step = sim.steps();
+    f.time = sim.time();
+    f.fields.reserve(6); // field() hands out references into it
+    auto field = [&](const char* name, const char* unit, int components) -> std::vector<float>& {
+        FrameField& ff = f.fields.emplace_back();
+        ff.name = name;
+        ff.unit = unit;
+        ff.components = components;
+        ff.values.resize(n * static_cast<std::size_t>(components));
+        return ff.values;
+    };
+    // The von Mises stress is the step's own where it needs the deviator; else it is computed
+    // here, from the pair forces, as automata.csv does (nothing in such a step reads it).
+    const bool twoD = !sim.config.oneDimensional;
+    if (twoD && !sim.needsDeviator()) sim.homogeniseStress();
+    std::vector<double> pressure;
+    if (!twoD) pairPressure(sim, pressure);
+    auto& pos = field("position", "m", 2);
+    auto& vel = field("velocity", "m/s", 2);
+    auto& p = field("pressure", "Pa", 1);
+    auto& vm = field("von_mises", "Pa", 1);
+    auto& ep = field("plastic_strain", "", 1);
+    auto& dm = field("damage", "", 1);
+    // The chain has no response state of its own (its arrays of the 2D fields are empty): 0.
+    auto at = [n](const std::vector<double>& v, std::size_t k) {
+        return static_cast<float>(v.size() == n ? v[k] : 0.0);
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+        pos[2 * k] = at(a.x, k);
+        pos[2 * k + 1] = at(a.y, k);
+        vel[2 * k] = at(a.vx, k);
+        vel[2 * k + 1] = at(a.vy, k);
+        p[k] = twoD ? -at(a.sigmaM, k) : static_cast<float>(pressure[k]);
+        vm[k] = at(a.vonMises, k);
+        ep[k] = at(a.epsP, k);
+        dm[k] = static_cast<float>(twoD ? automatonDamage(a, k) : 0.0);
+    }
+    return f;
+}
+
+RunStatic captureStatic(const Simulation& sim, const std::string& sceneJson,
+                        const std::vector<std::string>& columns) {
+    RunStatic st;
+    st.sceneJson = sceneJson;
+    st.version = solverVersion();
+    const Automata& a = sim.automata;
+    st.body.assign(a.body.begin(), a.body.end());
+    st.material.assign(a.material.begin(), a.material.end());
+    st.radius.assign(a.size(), 0.5 * sim.config.referenceSize);
+    st.bodyNames = sim.bodyNames;
+    for (const MaterialModel& m : sim.materials) st.materialNames.push_back(m.name);
+    const std::size_t lattice = sim.pairs.size() - sim.contactPairs();
+    st.pairI.assign(sim.pairs.i.begin(),
+                    sim.pairs.i.begin() + static_cast<std::ptrdiff_t>(lattice));
+    st.pairJ.assign(sim.pairs.j.begin(),
+                    sim.pairs.j.begin() + static_cast<std::ptrdiff_t>(lattice));
+    st.historyColumns = columns;
+    return st;
+}
+
+// A resumed run's directory: it must hold the run's scene; the files of its end (the summary,
+// automata.csv) go first, so that nothing looks complete mid-run.
+void prepareResumeDir(const std::string& outDir) {
+    const fs::path dir(outDir);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw RunSetupError("--resume " + outDir + ": not a directory");
+    fs::remove(dir / "summary.json", ec);
+    fs::remove(dir / "automata.csv", ec);
+}
+
 } // namespace
 
 void prepareOutputDir(const std::string& outDir, bool overwrite) {
@@ -226,7 +354,11 @@ void summarizeResults(nlohmann::json& s, SceneRecorder& recorder, const Simulati
 RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     using Clock = std::chrono::steady_clock;
     const auto wallStart = Clock::now();
-    prepareOutputDir(options.outDir, options.overwrite);
+    const bool resuming = options.resume != nullptr;
+    if (resuming)
+        prepareResumeDir(options.outDir);
+    else
+        prepareOutputDir(options.outDir, options.overwrite);
 
     std::unique_ptr<Simulation> sim;
     try {
@@ -239,16 +371,119 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
 
     const fs::path dir(options.outDir);
     const bool files = !options.outDir.empty();
-    if (files) writeWholeFile(dir / "scene.json", sceneToJson(scene));
-    RunRecords records(scene, *sim, dir, files);
+    RunOutput* output = files ? options.output : nullptr;
+    const std::string sceneJson = sceneToJson(scene);
+    if (files && !resuming) writeWholeFile(dir / "scene.json", sceneJson);
+    RunRecords records(scene, *sim, dir, files, resuming);
     SceneRecorder& scenario = records.recorder();
 
-    records.historyRow(*sim);
-    records.profilesDue(*sim);
     double nextHistory = scene.output.historyInterval;
+    const double frameInterval = scene.output.frameIntervalFor(endTime);
+    double nextFrame = frameInterval;
+    std::int64_t frames = 0, historyRows = 0, brokenEvents = 0, lastFrameStep = -1;
     RunTimes times;
     times.dtInitial = sim->dt();
+    double loopBefore = 0.0, wallBefore = 0.0; // of the run before a resume
     bool warned = false;
+
+    // Everything a checkpoint holds, saved and loaded by the same list: the scene it is of, the
+    // solver's state, the records' and this loop's.
+    auto visitRun = [&](StateArchive& ar) {
+        std::string json = sceneJson;
+        ar("scene_json", json);
+        if (!ar.saving() && json != sceneJson)
+            throw RunSetupError("cannot resume: the checkpoint in " + options.outDir +
+                                " is of another scene");
+        sim->visitState(ar);
+        // The loaded state's bits must be the saved state's (a damaged or misread checkpoint).
+        std::uint64_t hash = sim->stateHash();
+        ar("state_hash", hash);
+        if (!ar.saving() && hash != sim->stateHash())
+            throw RunSetupError("cannot resume: the state loaded from the checkpoint in " +
+                                options.outDir + " is not the state saved (its hash differs)");
+        records.visitState(ar, dir);
+        StateArchive::Scope s(ar, "run");
+        ar("next_history", nextHistory);
+        ar("next_frame", nextFrame);
+        ar("last_frame_step", lastFrameStep);
+        ar("warned", warned);
+        ar("time_step_initial", times.dtInitial);
+        ar("loop_seconds", loopBefore);
+        ar("wall_seconds", wallBefore);
+        ar("frames", frames);
+        ar("history_rows", historyRows);
+        ar("broken_events", brokenEvents);
+    };
+
+    // The lattice pairs that broke, as events with their step (scanned only in a step that
+    // broke some).
+    const std::size_t latticePairs = sim->pairs.size() - sim->contactPairs();
+    std::vector<std::uint8_t> knownBroken;
+    std::int64_t brokenSoFar = 0;
+    std::vector<std::int32_t> brokeNow;
+    auto noteBroken = [&]() {
+        if (!output || sim->brokenPairs() == brokenSoFar) return;
+        brokenSoFar = sim->brokenPairs();
+        brokeNow.clear();
+        for (std::size_t k = 0; k < latticePairs; ++k)
+            if (!knownBroken[k] && sim->pairs.state[k] == PairState::Unlinked) {
+                knownBroken[k] = 1;
+                brokeNow.push_back(static_cast<std::int32_t>(k));
+            }
+        if (brokeNow.empty()) return;
+        output->broken(brokeNow, sim->steps(), sim->time());
+        brokenEvents += static_cast<std::int64_t>(brokeNow.size());
+    };
+    auto frame = [&]() {
+        if (!output || lastFrameStep == sim->steps()) return;
+        lastFrameStep = sim->steps();
+        output->frame(captureFrame(*sim));
+        ++frames;
+    };
+    auto historyRow = [&]() {
+        if (!records.historyRow(*sim)) return;
+        ++historyRows;
+        if (output) output->historyRow(records.lastRow());
+    };
+    auto checkpoint = [&]() {
+        if (!output) return;
+        StateImage image;
+        StateArchive ar(StateArchive::Mode::Save, image);
+        visitRun(ar);
+        output->checkpoint(std::move(image), sim->steps(), sim->time());
+    };
+
+    if (resuming) {
+        if (output) output->resume(*options.resume, records.columns());
+        StateImage& image = const_cast<StateImage&>(*options.resume); // Load only reads it
+        StateArchive ar(StateArchive::Mode::Load, image);
+        try {
+            visitRun(ar);
+        } catch (const StateArchiveError& e) {
+            throw RunSetupError("cannot resume from the checkpoint in " + options.outDir + ": " +
+                                e.what());
+        }
+    } else {
+        historyRow();
+        if (output) {
+            RunStatic st = captureStatic(*sim, sceneJson, records.columns());
+            st.firstFrame = captureFrame(*sim);
+            output->begin(std::move(st));
+            lastFrameStep = sim->steps();
+            frames = 1;
+        }
+        records.profilesDue(*sim);
+    }
+    if (output) {
+        knownBroken.assign(latticePairs, 0);
+        for (std::size_t k = 0; k < latticePairs; ++k)
+            knownBroken[k] = sim->pairs.state[k] == PairState::Unlinked;
+        brokenSoFar = sim->brokenPairs();
+    }
+    const double loopSecondsBefore = loopBefore, wallSecondsBefore = wallBefore;
+    const auto checkpointEvery = std::chrono::duration<double>(scene.output.checkpointInterval);
+    auto nextCheckpoint = Clock::now() + checkpointEvery;
+
     auto lastProgress = Clock::now();
     const auto automata = static_cast<double>(sim->automata.size());
     auto progress = [&](bool force) {
@@ -266,35 +501,77 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         options.onProgress(p);
     };
 
+    std::string failure;
     const auto loopStart = Clock::now();
     while (!reachedEndTime(*sim, endTime) && !sim->stopped()) {
         sim->step();
         if (sim->stopped()) break;
         scenario.everyStep(*sim);
+        noteBroken();
         if (sim->time() >= nextHistory) {
-            records.historyRow(*sim);
+            historyRow();
             nextHistory += scene.output.historyInterval;
             if (nextHistory <= sim->time())
                 nextHistory = sim->time() + scene.output.historyInterval;
+        }
+        if (sim->time() >= nextFrame) {
+            frame();
+            nextFrame += frameInterval;
+            if (nextFrame <= sim->time()) nextFrame = sim->time() + frameInterval;
         }
         records.profilesDue(*sim);
         if (!warned && !sim->cappedWarning().empty()) {
             warned = true;
             if (options.onWarning) options.onWarning(sim->cappedWarning());
         }
-        if ((sim->steps() & 63) == 0) progress(false);
+        if ((sim->steps() & 63) == 0) {
+            progress(false);
+            if (output) {
+                failure = output->failure();
+                if (!failure.empty()) break;
+            }
+        }
+        if (output && scene.output.checkpointInterval > 0 && Clock::now() >= nextCheckpoint) {
+            loopBefore =
+                loopSecondsBefore + std::chrono::duration<double>(Clock::now() - loopStart).count();
+            wallBefore =
+                wallSecondsBefore + std::chrono::duration<double>(Clock::now() - wallStart).count();
+            checkpoint();
+            nextCheckpoint = Clock::now() + checkpointEvery;
+        }
     }
-    times.loopSeconds = std::chrono::duration<double>(Clock::now() - loopStart).count();
+    times.loopSeconds =
+        loopSecondsBefore + std::chrono::duration<double>(Clock::now() - loopStart).count();
     // The final state is always in the history, unless a non-finite value stopped the run inside a
     // step: that state is half-updated, and the last row written (finite) stays the last one.
     const bool brokenState =
         sim->stopped() && sim->instability()->kind == Instability::Kind::NonFinite;
-    if (!brokenState) records.historyRow(*sim);
+    if (!brokenState && failure.empty()) historyRow();
     progress(true);
+    if (output && failure.empty()) {
+        if (!sim->stopped()) { // the end: resumable (to nothing) and the last frame
+            loopBefore = times.loopSeconds;
+            wallBefore =
+                wallSecondsBefore + std::chrono::duration<double>(Clock::now() - wallStart).count();
+            checkpoint();
+        }
+        if (!brokenState) {
+            if (sceneKind(scene.type).twoD) sim->homogeniseStress(); // as automata.csv has it
+            frame();
+        }
+        output->finish(true, sim->stateHash());
+        failure = output->failure();
+    }
+    if (!failure.empty())
+        throw RunSetupError("the run stopped at t = " + std::to_string(sim->time()) +
+                            " s: " + failure +
+                            " (the files are left under their .partial names; the last complete "
+                            "checkpoint can be resumed)");
 
     RunReport report;
     nlohmann::json& s = report.summary;
-    times.wallSeconds = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    times.wallSeconds =
+        wallSecondsBefore + std::chrono::duration<double>(Clock::now() - wallStart).count();
     summarizeRun(report, scene, *sim, times);
     summarizeResults(s, scenario, *sim, brokenState ? records.lastEnergy() : sim->energy());
 
@@ -304,6 +581,10 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         writeWholeFile(dir / "summary.json", s.dump(2) + "\n");
     }
     return report;
+}
+
+const char* solverVersion() {
+    return MCA_VERSION;
 }
 
 } // namespace mca

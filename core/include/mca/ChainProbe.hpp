@@ -41,6 +41,8 @@ public:
     // Call after every step.
     void record(const Simulation& sim);
     ChainMeasures analyse() const;
+    // The records so far and the wave's front, for a checkpoint (StateArchive.hpp).
+    void visitState(StateArchive& ar);
 
     // Stress in the cell next to the piston, Pa, positive in compression.
     static double drivenEndStress(const Simulation& sim) { return -sim.pairs.sigma.front(); }

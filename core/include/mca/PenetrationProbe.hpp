@@ -56,6 +56,8 @@ public:
     // Updates the running maximum of the deflection; call at every output step.
     void record(const Simulation& sim);
     PenetrationMeasures finish(const Simulation& sim);
+    // The running maxima, for a checkpoint (StateArchive.hpp).
+    void visitState(StateArchive& ar);
 
     std::uint16_t rodBody() const { return rodBody_; }
     double topFace() const { return top_; }

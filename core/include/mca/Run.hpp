@@ -6,13 +6,19 @@
 //   history.csv   time series, one row per output step (header row, SI units in the names);
 //   profiles.csv  the chain's velocity profile at output.profile_times;
 //   summary.json  the run's key results and cost, written last.
+// With RunOptions::output (the results library's writer: results.h5, checkpoints) the frames,
+// broken pairs, history rows and checkpoints go there too; with RunOptions::resume the run
+// continues from a checkpoint, bit for bit as if it had never stopped (history.csv and
+// profiles.csv cut back to what the checkpoint had written, then continued).
 // Each file is written under a ".partial" name and renamed when complete, so a file with its final
 // name is whole. After an instability the files hold everything up to the stop and summary.json
 // says "status": "unstable" with where, when and why; after a non-finite value (a half-updated
 // state) the last history row is the last finite one and automata.csv is not written.
 #pragma once
 
+#include "mca/RunOutput.hpp"
 #include "mca/SceneDesc.hpp"
+#include "mca/StateArchive.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -33,7 +39,12 @@ struct RunOptions {
     bool overwrite = false; // replace the results of an earlier run in outDir
     std::function<void(const RunProgress&)> onProgress; // about every 0.2 s of wall time
     std::function<void(const std::string&)> onWarning;  // e.g. the capped-branch warning
+    RunOutput* output = nullptr;        // frames, broken pairs, checkpoints (results/); not owned
+    const StateImage* resume = nullptr; // continue from this checkpoint (of this scene)
 };
+
+// The solver's version, as results files record it.
+const char* solverVersion();
 
 struct RunReport {
     enum class Status { Completed, Unstable } status = Status::Completed;

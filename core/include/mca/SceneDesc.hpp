@@ -143,6 +143,15 @@ struct SolverDesc {
 struct OutputDesc {
     double historyInterval = 0.0;     // s between history.csv rows; 0 writes every step
     std::vector<double> profileTimes; // s; the chain's velocity profile is written at these times
+    // s between frames of results.h5 (2D scenes); 0: end_time / 100 (1 us for the penetration).
+    double frameInterval = 0.0;
+    // Wall-clock seconds between checkpoints of a run with an output directory (and one at the
+    // end); 0: only at the end.
+    double checkpointInterval = 300.0;
+    // The frame interval in effect for an end time.
+    double frameIntervalFor(double endTime) const {
+        return frameInterval > 0.0 ? frameInterval : endTime / 100.0;
+    }
 };
 
 enum class SceneType { Chain, Compression, Penetration };

@@ -26,6 +26,7 @@
 namespace mca {
 
 class Simulation;
+class StateArchive;
 namespace schema {
 class Reader;
 }
@@ -58,6 +59,9 @@ public:
     // profiles.csv (the chain): nullptr when the scene writes none.
     virtual const char* profileHeader() const { return nullptr; }
     virtual void writeProfile(std::FILE*, const Simulation&) {}
+    // What the recorder keeps between steps (running maxima, per-step records), saved into or
+    // loaded from a checkpoint (StateArchive.hpp); scratch and what the scene gives are not.
+    virtual void visitState(StateArchive&) {}
 };
 
 // About what a scene builds, before it is built (the GUI's preview).

@@ -28,6 +28,8 @@
 
 namespace mca {
 
+class StateArchive;
+
 struct MaterialModel {
     std::string name;
     double density = 0.0; // rho0, kg/m^3
@@ -91,6 +93,8 @@ struct EnergyBalance {
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
     double relativeError() const;
 };
+// Every category of the balance, saved into or loaded from a checkpoint (SimulationState.cpp).
+void visitEnergyBalance(StateArchive& ar, EnergyBalance& e);
 
 class Simulation {
 public:
@@ -211,6 +215,11 @@ public:
     // for bit (the determinism check across thread counts and optimisations). -0 counts as +0.
     // The energy bookkeeping sums are not part of it (they never feed back into the motion).
     std::uint64_t stateHash() const;
+
+    // Every field of the evolving state (what the next step reads), saved into or loaded from a
+    // checkpoint by the same list (core/src/SimulationState.cpp). Load it over a simulation built
+    // afresh from the same scene: the result steps on exactly as the saved one would have.
+    void visitState(StateArchive& ar);
 
     // Automata the quiet skip leaves out of the next step (Config::skipQuiet), 0 once every block
     // has been disturbed.

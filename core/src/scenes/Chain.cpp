@@ -144,6 +144,7 @@ public:
                          sim.automata.x0[k], sim.automata.x[k], sim.automata.vx[k],
                          automatonStrain(sim, k), pressure_[k]);
     }
+    void visitState(StateArchive& ar) override { probe_.visitState(ar); }
 
 private:
     double length0_;

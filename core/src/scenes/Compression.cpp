@@ -4,6 +4,8 @@
 #include "Lattice2D.hpp"
 #include "SceneKinds.hpp"
 
+#include "mca/StateArchive.hpp"
+
 #include <algorithm>
 #include <array>
 #include <stdexcept>
@@ -156,6 +158,7 @@ public:
         s["plastic_automata"] = std::count_if(sim.automata.epsP.begin(), sim.automata.epsP.end(),
                                               [](double e) { return e > 0.0; });
     }
+    void visitState(StateArchive& ar) override { ar("peak_driven_end_stress", peak_); }
 
 private:
     bool shear_;

@@ -5,6 +5,7 @@
 #include "SceneKinds.hpp"
 
 #include "mca/PenetrationProbe.hpp"
+#include "mca/StateArchive.hpp"
 
 #include <algorithm>
 #include <array>
@@ -245,6 +246,7 @@ public:
         s["broken_pairs"] = sim.brokenPairs();
         s["edge_damping"] = kappa_;
     }
+    void visitState(StateArchive& ar) override { probe_.visitState(ar); }
 
 private:
     PenetrationProbe probe_;

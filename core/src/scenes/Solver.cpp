@@ -69,9 +69,13 @@ constexpr std::array<Field<S>, 16> kSolverFields{{
 }};
 
 using O = OutputDesc;
-constexpr std::array<Field<O>, 2> kOutputFields{{
+constexpr std::array<Field<O>, 4> kOutputFields{{
     number<&O::historyInterval>("history_interval", kTime, kOptional,
                                 "Time between history.csv rows; 0 writes every step."),
+    number<&O::frameInterval>("frame_interval", kTime, kOptional,
+                              "Simulated time between frames of results.h5; 0: end_time / 100."),
+    number<&O::checkpointInterval>("checkpoint_interval", {0.0, 1e7, false, false, "s"}, kOptional,
+                                   "Wall-clock time between checkpoints; 0: only at the end."),
     {.key = "profile_times",
      .kind = Kind::Custom,
      .help = "Times at which the chain's velocity profile is written.",

@@ -279,27 +279,51 @@ private slots:
         }
     }
 
-    // ParaView's XDMFReader opens results.xdmf and reads the pressure's range at two times, as
-    // h5py reads it; VTK's XML PolyData reader reads the exported .vtp files (pvpython).
-    void paraviewReadsTheExport() {
-        const QString pvpython = QStandardPaths::findExecutable("pvpython");
-        QVERIFY2(!pvpython.isEmpty(), "pvpython (Debian's paraview, python3-paraview) needed");
+    // VTK's XML PolyData reader (python3-vtk9) reads the exported .vtp files: the pressure's
+    // range at two times is h5py's.
+    void vtkReadsTheVtp() {
         const QString vtp = tmp_.filePath("vtp");
         Result r = runMca({"export", full_, "--vtp", vtp});
         QVERIFY2(r.finished && r.exitCode == 0, qPrintable(r.describe()));
         QVERIFY(r.out.contains("41 frames"));
         r = runMca({"export", full_, "--vtp", vtp});
         QCOMPARE(r.exitCode, 2); // never over an earlier export
-        const Result range = runProgram(kPython, {kScripts + "pressure_range.py", full_});
-        QVERIFY2(range.finished && range.exitCode == 0, qPrintable(range.describe()));
-        const QStringList v = range.out.trimmed().split(' ');
+        QVERIFY2(r.err.contains("already holds an export"), qPrintable(r.err));
+        const QStringList v = pressureRanges();
         QCOMPARE(v.size(), 8);
-        QVERIFY(v[4].toDouble() > v[3].toDouble()); // a pressure field that varies
-        const Result pv = runProgram(
-            pvpython, QStringList{"--force-offscreen-rendering", kScripts + "check_paraview.py",
-                                  full_, vtp, v[2], v[3], v[4], v[5], v[6], v[7], v[0], v[1]});
+        const Result check = runProgram(kPython, QStringList{kScripts + "check_vtp.py", vtp} +
+                                                     v.mid(2) + v.mid(0, 2));
+        QVERIFY2(check.finished && check.exitCode == 0, qPrintable(check.describe()));
+        QVERIFY(check.out.contains("vtp ok"));
+    }
+
+    // ParaView's XDMFReader (pvpython) opens results.xdmf and reads the pressure's range at two
+    // times as h5py reads it. Debian 12's python3-paraview cannot be installed beside
+    // libvtk9-dev (they conflict): the CI job runs this function last, after installing it
+    // (scripts/paraview-check.sh, MCA_REQUIRE_PVPYTHON=1); elsewhere it is skipped.
+    void paraviewReadsTheXdmf() {
+        const QString pvpython = QStandardPaths::findExecutable("pvpython");
+        if (pvpython.isEmpty()) {
+            QVERIFY2(qEnvironmentVariableIsEmpty("MCA_REQUIRE_PVPYTHON"),
+                     "pvpython (python3-paraview) required but not found");
+            QSKIP("no pvpython (python3-paraview conflicts with libvtk9-dev in Debian 12; "
+                  "scripts/paraview-check.sh runs this)");
+        }
+        const QStringList v = pressureRanges();
+        QCOMPARE(v.size(), 8);
+        const Result pv = runProgram(pvpython, QStringList{"--force-offscreen-rendering",
+                                                           kScripts + "check_xdmf.py", full_} +
+                                                   v.mid(2) + v.mid(0, 2));
         QVERIFY2(pv.finished && pv.exitCode == 0, qPrintable(pv.describe()));
-        QVERIFY(pv.out.contains("xdmf ok") && pv.out.contains("vtp ok"));
+        QVERIFY(pv.out.contains("xdmf ok"));
+    }
+
+private:
+    // h5py's "frames automata t1 lo1 hi1 t2 lo2 hi2" of the full run (frame 1 and the last).
+    QStringList pressureRanges() {
+        const Result range = runProgram(kPython, {kScripts + "pressure_range.py", full_});
+        if (!range.finished || range.exitCode != 0) return {range.describe()};
+        return range.out.trimmed().split(' ');
     }
 };
 

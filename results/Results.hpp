@@ -124,6 +124,8 @@ public:
     std::vector<float> read(const std::string& field, std::size_t frame) const;
     std::vector<std::int32_t> body() const;
     std::vector<std::string> bodyNames() const;
+    std::vector<std::int32_t> material() const;
+    std::vector<std::string> materialNames() const;
     std::vector<double> radius() const;
     // The history columns (as history.csv's header) and one column's values.
     std::vector<std::string> historyColumns() const;

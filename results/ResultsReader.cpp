@@ -267,6 +267,18 @@ std::vector<std::string> ResultsReader::bodyNames() const {
     return h5::readStringsAttribute(d, "names");
 }
 
+std::vector<std::int32_t> ResultsReader::material() const {
+    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
+    std::vector<std::int32_t> m(automata_);
+    h5::readAll(d, H5T_NATIVE_INT32, m.data());
+    return m;
+}
+
+std::vector<std::string> ResultsReader::materialNames() const {
+    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
+    return h5::readStringsAttribute(d, "names");
+}
+
 std::vector<double> ResultsReader::radius() const {
     h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/radius");
     std::vector<double> r(automata_);

@@ -60,4 +60,17 @@ if(MCA_BUILD_GUI)
   # with other tests would measure them instead.
   set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240 RUN_SERIAL TRUE
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
+
+  # tst_Replay: the replay of results.h5 (ReplayWindow), headless like tst_Gui.
+  add_executable(tst_Replay tst_Replay.cpp)
+  target_link_libraries(tst_Replay PRIVATE mca_ui Qt6::Widgets Qt6::Test)
+  target_compile_definitions(tst_Replay PRIVATE
+    MCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MCA_CLI_PATH="$<TARGET_FILE:mca>")
+  vtk_module_autoinit(TARGETS tst_Replay MODULES ${MCA_VTK_LIBRARIES})
+  mca_set_warnings(tst_Replay)
+  add_dependencies(tst_Replay mca)
+  add_test(NAME tst_Replay
+           COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Replay>)
+  set_tests_properties(tst_Replay PROPERTIES LABELS ui TIMEOUT 240
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 endif()

@@ -41,6 +41,8 @@ add_library(mca_ui STATIC
   MainWindow.cpp
   LiveBench.cpp
 )
+# The replay of results.h5 (the results issue): its own files, MainWindow only opens the window.
+target_sources(mca_ui PRIVATE ResultsReplay.cpp ReplayWindow.cpp)
 set_target_properties(mca_ui PROPERTIES AUTOMOC ON)
 # The example scenes are embedded (as core embeds the materials): each scene type's default
 # document is one of them, so the program needs no resource path at run time.
@@ -64,7 +66,7 @@ target_compile_definitions(mca_ui PRIVATE MCA_VERSION="${PROJECT_VERSION}")
 target_include_directories(mca_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mca_ui
   PUBLIC mca_core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts
-  PRIVATE ${VTK_LIBRARIES})
+  PRIVATE mca_results ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS mca_ui MODULES ${VTK_LIBRARIES})
 mca_set_warnings(mca_ui)
 

@@ -8,6 +8,7 @@
 #include "LivePlot.hpp"
 #include "MaterialEditor.hpp"
 #include "MeasurePanel.hpp"
+#include "ReplayWindow.hpp"
 #include "ResultsPanel.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
@@ -183,6 +184,8 @@ void MainWindow::buildMenus() {
     for (int k = 1; k < sceneTypes().size(); ++k)
         file->addAction(tr("New %1").arg(sceneTypes()[k].title), this, [this, k] { newScene(k); });
     file->addAction(action("open"));
+    file->addAction(tr("Open res&ults..."), this, [this] { openReplay(this); })
+        ->setObjectName("openResults"); // ReplayWindow.hpp
     recentMenu_ = file->addMenu(tr("Open &recent"));
     file->addAction(action("save"));
     file->addAction(action("saveAs"));

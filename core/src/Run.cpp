@@ -25,8 +25,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kResultFiles[] = {"summary.json", "history.csv", "profiles.csv",
-                                        "automata.csv", "scene.json"};
+// Every file a run may write (results.h5, its .xdmf and the checkpoints come from the results
+// library through RunOptions::output): an earlier run's are refused without --overwrite.
+constexpr const char* kResultFiles[] = {"summary.json", "history.csv",     "profiles.csv",
+                                        "automata.csv", "scene.json",      "results.h5",
+                                        "results.xdmf", "checkpoint-a.h5", "checkpoint-b.h5"};
 
 // A text file written under NAME.partial and renamed to NAME by commit(): a file with its final
 // name is always complete.

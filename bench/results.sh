@@ -26,15 +26,15 @@ for r in $(seq "$repeat"); do
     wall=$(echo "$line" | sed -E 's/.* ([0-9.e+]+) s wall.*/\1/')
     rate=$(echo "$line" | sed -E 's/.*wall, ([0-9.e+]+) automaton-steps.*/\1/')
     if [ "$c" = none ]; then
-      printf "%-22s %6s %8s %14.3f %10s %10s\n" "no files" - "$wall" "$(echo "$rate / 1e6" | bc -l)" - -
+      printf "%-22s %6s %8s %14.3f %10s %10s\n" "no files" - "$wall" "$(awk "BEGIN{print $rate / 1e6}")" - -
     else
       read -r frames bytes < <(/usr/bin/python3 -c "
 import h5py, os
 f = h5py.File('$out/results.h5', 'r')
 print(f['particles/automata/position/time'].shape[0], os.path.getsize('$out/results.h5'))")
       printf "%-22s %6s %8s %14.3f %10.2f %10.1f\n" "frames every $c s" "$frames" "$wall" \
-        "$(echo "$rate / 1e6" | bc -l)" "$(echo "$bytes / 1e6" | bc -l)" \
-        "$(echo "$bytes / $frames / 1e3" | bc -l)"
+        "$(awk "BEGIN{print $rate / 1e6}")" "$(awk "BEGIN{print $bytes / 1e6}")" \
+        "$(awk "BEGIN{print $bytes / $frames / 1e3}")"
     fi
   done
 done

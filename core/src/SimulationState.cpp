@@ -22,7 +22,7 @@ constexpr std::size_t kVec = sizeof(std::vector<double>);
 // Added a field? List it in Simulation::visitState below, then update the count here.
 static_assert(sizeof(Automata) == 40 * kVec, "Automata changed: list the new array in visitState");
 static_assert(sizeof(Pairs) == 35 * kVec, "Pairs changed: list the new array in visitState");
-static_assert(sizeof(EnergyBalance) == 9 * sizeof(double),
+static_assert(sizeof(EnergyBalance) == 10 * sizeof(double),
               "EnergyBalance changed: list the new category in visitLedger");
 static_assert(sizeof(step::IncidenceLists) == 8 * kVec,
               "IncidenceLists changed: list the new array in visitState");
@@ -32,6 +32,7 @@ static_assert(sizeof(step::QuietSkip) == 8 * kVec + 16,
 void visitLedger(StateArchive& ar, EnergyBalance& e) {
     ar("kinetic", e.kinetic);
     ar("elastic", e.elastic);
+    ar("side_path", e.sidePath);
     ar("viscous", e.viscous);
     ar("plastic", e.plastic);
     ar("fracture", e.fracture);
@@ -50,6 +51,8 @@ void visitEnergyBalance(StateArchive& ar, EnergyBalance& e) {
 void Simulation::visitState(StateArchive& ar) {
     // Added a member to Work (step/Work.hpp)? List it below (under "work"), then update this.
     static_assert(sizeof(Work) == 1280, "Simulation::Work changed: list the new member here");
+    // Added a member to Simulation itself? List it under "simulation" below, then update this.
+    static_assert(sizeof(Simulation) == 2328, "Simulation changed: list the new member here");
     static_assert(sizeof(step::ContactSearchState) == 592, "ContactSearchState changed: list it");
     {
         StateArchive::Scope s(ar, "automata");
@@ -94,6 +97,8 @@ void Simulation::visitState(StateArchive& ar) {
         ar("stiffest_1d", stiffest1D_);
         ar("broken_pairs", brokenPairs_);
         ar("lattice_pairs", latticePairs_);
+        ar("negative_returns", negativeReturns_);
+        ar("most_negative_return", mostNegativeReturn_);
         ar("viscous_power", viscousPower_);
         ar("last_driven_power", lastDrivenPower_);
         ar("capped_count", cappedCount_);

@@ -41,6 +41,7 @@ target_sources(mca_core PRIVATE
   src/scenes/Chain.cpp
   src/scenes/Compression.cpp
   src/scenes/Penetration.cpp
+  src/scenes/PlateImpact.cpp
   src/scenes/SceneKinds.cpp
   src/Measures.cpp)
 

@@ -26,6 +26,7 @@ mca_add_test(tst_ChainPhysics LABEL core)
 mca_add_test(tst_Lattice2D LABEL core)
 mca_add_test(tst_Penetration LABEL core)
 mca_add_test(tst_Contact LABEL core)
+mca_add_test(tst_PlateImpact LABEL core)
 target_include_directories(tst_Contact PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # scenes/Lattice2D
 mca_add_test(tst_Cli LABEL core)
 add_dependencies(tst_Cli mca)

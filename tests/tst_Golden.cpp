@@ -42,7 +42,7 @@ struct Case {
 };
 
 // The shipped scenes, and the bench scenes of `mca bench throughput` (chain N=10000, compression
-// at 0.25 mm, penetration at 0.5 and 1 mm). The short runs end early enough to keep the test fast
+// at 0.25 mm, penetration at 0.5 and 1 mm) and the plate impact (900 steps: past the spall). The short runs end early enough to keep the test fast
 // but late enough to reach what each scene measures (the chain's reflections, the compression's
 // plastic front, the penetration's impact with fracture and contacts).
 std::vector<Case> cases() {
@@ -58,6 +58,7 @@ std::vector<Case> cases() {
          {"solver.end_time=1.5e-5"}},
         {"penetration d=1mm exact reference", "penetration.json",
          {"solver.automaton_size=1e-3", "solver.exact_reference=true"}, 300, {}},
+        {"plate-impact", "plate-impact.json", {}, 900, {}},
     };
 }
 

@@ -51,6 +51,18 @@ const std::string kMinimalCompression = R"({
   "solver": { "end_time": 8e-6 }
 })";
 
+const std::string kMinimalPlateImpact = R"({
+  "schema_version": 1,
+  "type": "plate_impact",
+  "plate_impact": {
+    "width": 2e-3,
+    "velocity": 500,
+    "flyer": { "thickness": 3e-3, "material": "steel-4340" },
+    "target": { "thickness": 6e-3, "material": "steel-4340" }
+  },
+  "solver": { "end_time": 4e-6 }
+})";
+
 const std::string kMinimalPenetration = R"({
   "schema_version": 1,
   "type": "penetration",
@@ -187,11 +199,11 @@ struct ObjectKeys {
 const std::vector<ObjectKeys> kAcceptedKeys = {
     {"",
      {"schema_version", "type", "name", "description", "materials", "chain", "compression",
-      "penetration", "solver", "output"}},
+      "penetration", "plate_impact", "solver", "output"}},
     {"materials.steel",
      {"preset", "description", "density", "c0", "b", "shear_modulus", "yield_stress",
       "hardening_modulus", "tensile_strength", "failure_strain", "compressive_strength",
-      "scatter"}},
+      "scatter", "spall_strength"}},
     {"materials.steel.scatter", {"distribution", "width"}},
     {"chain", {"automata", "material", "driven_velocity", "cross_section", "right_end"}},
     {"compression",
@@ -205,6 +217,11 @@ const std::vector<ObjectKeys> kAcceptedKeys = {
      {"width", "length", "velocity", "obliquity", "standoff", "material", "orientation"},
      &kMinimalPenetration},
     {"penetration.edges", {"kind", "coefficient", "layers"}, &kMinimalPenetration},
+    {"plate_impact",
+     {"width", "velocity", "flyer", "target", "orientation"},
+     &kMinimalPlateImpact},
+    {"plate_impact.flyer", {"thickness", "material"}, &kMinimalPlateImpact},
+    {"plate_impact.target", {"thickness", "material"}, &kMinimalPlateImpact},
     {"solver",
      {"automaton_size", "time_step_factor", "end_time", "response", "viscosity",
       "time_step_update_interval", "many_body", "plasticity", "fracture", "friction",
@@ -238,6 +255,7 @@ private slots:
     void roundTrip();
     void commentKeysIgnored();
     void docListsEveryKey();
+    void spallStrengthIsDerived();
     void enumNames();
     void schemaTables();
     // The 2D schema.
@@ -399,7 +417,7 @@ void tst_SceneIO::errorPaths() {
     QVERIFY(parseError(R"({"type": "chain"})").contains("schema_version: required field"));
     QCOMPARE(parseError(R"({"schema_version": 1, "type": "grid"})"),
              QString("<string>: type = \"grid\": not allowed; allowed values: \"chain\", "
-                     "\"compression\", \"penetration\""));
+                     "\"compression\", \"penetration\", \"plate_impact\""));
     // Paths of the 2D sections, with array indexes.
     parseError(kMinimalPenetration, {"penetration.plates.1.gap=-1"}, &path);
     QCOMPARE(path, QString("penetration.plates.1.gap"));
@@ -1301,6 +1319,30 @@ void tst_SceneIO::roundTrip2D() {
     // A chain scene is written with its chain section only, as before.
     const QString chain = QString::fromStdString(sceneToJson(parseScene(kMinimal, "<string>")));
     QVERIFY(chain.contains("\"chain\"") && !chain.contains("\"penetration\""));
+}
+
+// materials.*.spall_strength is written into a resolved scene, reads back, and is refused as an
+// input when it is not the value tensile_strength implies (docs/scene-format.md, Materials).
+void tst_SceneIO::spallStrengthIsDerived() {
+    const SceneDesc s = parseScene(kMinimalPlateImpact, "<string>",
+                                   {"materials.steel-4340.tensile_strength=3e9"});
+    const nlohmann::json j = nlohmann::json::parse(sceneToJson(s));
+    const MaterialDesc& m = s.material("steel-4340");
+    // Written out rather than taken from the law: sigma_t + Y/4 or sigma_t / (3/4 + r/4).
+    const double K = m.density * m.c0 * m.c0, G = m.shearModulus;
+    const double r = (K - 2.0 * G / 3.0) / (K + 4.0 * G / 3.0);
+    const double want = std::min(3e9 / (0.75 + 0.25 * r), 3e9 + 0.25 * m.yieldStress);
+    QCOMPARE(j["materials"]["steel-4340"]["spall_strength"].get<double>(), want);
+    checkRoundTrip(s);
+    const QString e = parseError(kMinimalPlateImpact, {"materials.steel-4340.tensile_strength=3e9",
+                                                       "materials.steel-4340.spall_strength=2e9"});
+    QVERIFY2(e.contains("materials.steel-4340.spall_strength = 2e9: derived, not an input"),
+             qPrintable(e));
+    // 2e9 is on the yield-surface branch: sigma_t = 2e9 - Y/4 (Y = 1 GPa, the preset's).
+    QVERIFY2(e.contains("set tensile_strength = 1.75e+09 Pa"), qPrintable(e));
+    // Without a tensile strength there is none to show.
+    const std::string plain = sceneToJson(parseScene(kMinimalPlateImpact, "<string>", {}));
+    QVERIFY(plain.find("spall_strength") == std::string::npos);
 }
 
 QTEST_APPLESS_MAIN(tst_SceneIO)

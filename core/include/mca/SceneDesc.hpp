@@ -19,20 +19,20 @@ inline constexpr int kSchemaVersion = 1;
 
 // Pair response law (docs/formulation.md 2.3).
 enum class ResponseLaw {
-    Linear,       // seed eq 2: mean stress = K * eps
-    ShockAdiabat  // seed eqs 6-7: K eps / (1 + b eps)^2 in compression, linear in tension
+    Linear,      // seed eq 2: mean stress = K * eps
+    ShockAdiabat // seed eqs 6-7: K eps / (1 + b eps)^2 in compression, linear in tension
 };
 
 // A material, resolved: every field has its value (a preset's, or the scene's override).
 struct MaterialDesc {
-    std::string name;           // key in the scene's "materials" object, or the preset's name
-    std::string preset;         // preset it started from ("" when fully specified in the scene)
-    std::string description;    // free text for people (the preset's unless the scene gives one)
-    double density = 7850.0;    // rho0, kg/m^3
-    double c0 = 4570.0;         // bulk sound speed (shock-adiabat intercept), m/s
-    double b = 1.49;            // slope of the D-U shock adiabat, dimensionless
-    double shearModulus = 81e9; // G, Pa
-    double yieldStress = 1e9;   // sigma_Y0, Pa (used from the 2D plasticity stage on)
+    std::string name;              // key in the scene's "materials" object, or the preset's name
+    std::string preset;            // preset it started from ("" when fully specified in the scene)
+    std::string description;       // free text for people (the preset's unless the scene gives one)
+    double density = 7850.0;       // rho0, kg/m^3
+    double c0 = 4570.0;            // bulk sound speed (shock-adiabat intercept), m/s
+    double b = 1.49;               // slope of the D-U shock adiabat, dimensionless
+    double shearModulus = 81e9;    // G, Pa
+    double yieldStress = 1e9;      // sigma_Y0, Pa (used from the 2D plasticity stage on)
     double hardeningModulus = 0.0; // H of linear hardening sigma_Y = xi sigma_Y0 + H eps_p, Pa
     // Fracture thresholds of docs/formulation.md 3.2 (a linked pair switches to unlinked when any
     // is reached, each scaled by the weaker automaton's scatter multiplier); 0 switches one off.
@@ -50,10 +50,10 @@ struct MaterialDesc {
 // The 1D chain of docs/formulation.md 6.1: automaton 0 is driven at constant velocity towards +x,
 // the last automaton is fixed (or free). Automata are spaced by solver.automatonSize.
 struct ChainDesc {
-    int automata = 100;              // N >= 2, counting the driven and the fixed end automata
-    std::string material = "steel";  // a key of SceneDesc::materials
-    double drivenVelocity = 100.0;   // u, m/s, positive compresses the chain
-    double crossSection = 1.0;       // A, m^2 (the chain's S = A and Omega0 = A d)
+    int automata = 100;             // N >= 2, counting the driven and the fixed end automata
+    std::string material = "steel"; // a key of SceneDesc::materials
+    double drivenVelocity = 100.0;  // u, m/s, positive compresses the chain
+    double crossSection = 1.0;      // A, m^2 (the chain's S = A and Omega0 = A d)
     enum class RightEnd { Fixed, Free } rightEnd = RightEnd::Fixed;
 };
 
@@ -72,8 +72,8 @@ struct ViscosityDesc {
 // layer is fixed, the top layer is driven at constant velocity (downwards for "normal", along x for
 // "shear"), the sides periodic or constrained (V_x = 0 on the side columns).
 struct CompressionDesc {
-    double width = 5e-3;    // m
-    double height = 50e-3;  // m
+    double width = 5e-3;   // m
+    double height = 50e-3; // m
     std::string material = "steel-4340";
     double velocity = 100.0; // m/s, into the specimen (normal) or along +x (shear)
     enum class Loading { Normal, Shear } loading = Loading::Normal;
@@ -94,11 +94,11 @@ struct PlateDesc {
 // The long rod: axis at `obliquity` degrees from the plate normal, nose `standoff` above the first
 // plate, moving along its axis at `velocity` towards the plate.
 struct RodDesc {
-    double width = 0.01;     // m
-    double length = 0.1;     // m
-    double velocity = 1520;  // m/s
-    double obliquity = 0.0;  // degrees
-    double standoff = 0.0;   // m, gap between nose and plate; the builder adds 0.1 d at least
+    double width = 0.01;    // m
+    double length = 0.1;    // m
+    double velocity = 1520; // m/s
+    double obliquity = 0.0; // degrees
+    double standoff = 0.0;  // m, gap between nose and plate; the builder adds 0.1 d at least
     std::string material = "tungsten-heavy-alloy";
     double orientation = 0.0; // degrees, relative to the rod axis
 };
@@ -118,26 +118,43 @@ struct PenetrationDesc {
     EdgeDesc edges;
 };
 
+// Plate impact (docs/formulation.md 6.8): a flyer plate strikes a target plate in uniaxial strain,
+// on a strip periodic along x (the plates' faces along x, the flyer above the target moving down).
+// The target's back face is free: its velocity history shows the HEL, the peak and the spall
+// pull-back, as a VISAR record does.
+struct ImpactPlateDesc {
+    double thickness = 3e-3; // m, along y
+    std::string material = "steel-4340";
+};
+
+struct PlateImpactDesc {
+    double width = 2e-3;     // m, the strip (the period along x)
+    double velocity = 500.0; // m/s, the flyer's, towards the target
+    ImpactPlateDesc flyer{3e-3, "steel-4340"};
+    ImpactPlateDesc target{6e-3, "steel-4340"};
+    double orientation = 0.0; // degrees: 0 (close-packed rows along the faces) or 30
+};
+
 struct SolverDesc {
-    double automatonSize = 0.5e-3;   // d, m
-    double timeStepFactor = 0.3;     // C in dt = C * (stable limit), docs/formulation.md 5
-    double endTime = 0.0;            // s, required (> 0)
+    double automatonSize = 0.5e-3; // d, m
+    double timeStepFactor = 0.3;   // C in dt = C * (stable limit), docs/formulation.md 5
+    double endTime = 0.0;          // s, required (> 0)
     ResponseLaw response = ResponseLaw::ShockAdiabat;
     ViscosityDesc viscosity;
     int timeStepUpdateInterval = 10; // steps between recomputations of the stable dt
-    bool manyBody = true;             // the volumetric (many-body) term of docs/formulation.md 2.3 (2D)
+    bool manyBody = true; // the volumetric (many-body) term of docs/formulation.md 2.3 (2D)
     // 2D: r0 of each lattice pair from the built positions (Simulation::takeLatticeReference), not
     // d: the lattice starts exactly unstrained and automata no wave has reached are left out of
     // the step. Off by default: the shipped results (Table 1) were computed with r0 = d.
     bool exactReference = false;
-    bool plasticity = true;           // radial return of docs/formulation.md 3.1 (2D)
-    bool fracture = true;             // linked -> unlinked switching of docs/formulation.md 3.2 (2D)
-    double friction = 0.1;            // Coulomb mu between unlinked automata (docs/formulation.md 3.3)
-    double contactSkin = 0.2;         // cell-list skin, in automaton diameters
-    double hourglass = 0.1;           // hourglass-control stiffness, as a fraction of K' (2D)
-    std::uint64_t seed = 1;           // seed of the strength-scatter generator (stored with the run)
+    bool plasticity = true;   // radial return of docs/formulation.md 3.1 (2D)
+    bool fracture = true;     // linked -> unlinked switching of docs/formulation.md 3.2 (2D)
+    double friction = 0.1;    // Coulomb mu between unlinked automata (docs/formulation.md 3.3)
+    double contactSkin = 0.2; // cell-list skin, in automaton diameters
+    double hourglass = 0.1;   // hourglass-control stiffness, as a fraction of K' (2D)
+    std::uint64_t seed = 1;   // seed of the strength-scatter generator (stored with the run)
     double cappedTangentRatio = 30.0; // K'_max / K where the shock-adiabat branch is capped (2.3)
-    double maxStepsGuard = 5e8;      // refuse scenes that would take more steps than this
+    double maxStepsGuard = 5e8;       // refuse scenes that would take more steps than this
 };
 
 struct OutputDesc {
@@ -154,7 +171,7 @@ struct OutputDesc {
     }
 };
 
-enum class SceneType { Chain, Compression, Penetration };
+enum class SceneType { Chain, Compression, Penetration, PlateImpact };
 
 struct SceneDesc {
     int schemaVersion = kSchemaVersion;
@@ -162,9 +179,10 @@ struct SceneDesc {
     std::string description;
     SceneType type = SceneType::Chain;
     std::map<std::string, MaterialDesc> materials; // resolved, keyed by scene name
-    ChainDesc chain;               // type == Chain
-    CompressionDesc compression;   // type == Compression
-    PenetrationDesc penetration;   // type == Penetration
+    ChainDesc chain;                               // type == Chain
+    CompressionDesc compression;                   // type == Compression
+    PenetrationDesc penetration;                   // type == Penetration
+    PlateImpactDesc plateImpact;                   // type == PlateImpact
     SolverDesc solver;
     OutputDesc output;
 

@@ -6,7 +6,11 @@
 // its member in MaterialDesc, its value in resources/materials.json and its line in the doc.
 #include "Schema.hpp"
 
+#include "mca/laws/Fracture.hpp"
+
 #include <array>
+#include <cmath>
+#include <cstdio>
 
 namespace mca::schema {
 
@@ -74,6 +78,45 @@ constexpr std::array<Field<M>, 9> kMaterialFields{{
                                     "off."),
 }};
 
+// "spall_strength" is derived, not read: what tensile_strength amounts to in uniaxial strain on
+// the lattice at orientation 0 (laws::uniaxialSpallStrength; docs/formulation.md 6.8). Written
+// into every resolved scene whose material has a tensile strength; a scene that gives it must
+// give the value its other fields imply (so that a resolved scene reads back), else is refused.
+constexpr const char* kSpallStrength = "spall_strength";
+constexpr double kPi = 3.14159265358979323846;
+
+double spallStrength(const MaterialDesc& m, double tensileStrength) {
+    return laws::uniaxialSpallStrength(tensileStrength, m.bulkModulus(), m.shearModulus,
+                                       m.yieldStress, kPi / 6.0);
+}
+
+// The tensile strength whose spall strength is `spall` (the law is increasing in sigma_t and
+// piecewise linear: bisection to round-off is simplest).
+double tensileStrengthFor(const MaterialDesc& m, double spall) {
+    double lo = 0.0, hi = spall;
+    for (int k = 0; k < 200 && hi - lo > 1e-12 * spall; ++k)
+        (spallStrength(m, 0.5 * (lo + hi)) < spall ? lo : hi) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
+}
+
+void checkSpallStrength(const Reader& r, const Json& obj, const std::string& path,
+                        const MaterialDesc& m) {
+    const Json* given = Reader::field(obj, kSpallStrength);
+    if (!given) return;
+    const std::string p = join(path, kSpallStrength);
+    if (!given->is_number()) r.wrongType(p, *given, "a number");
+    const double want = m.tensileStrength > 0.0 ? spallStrength(m, m.tensileStrength) : 0.0;
+    const double v = given->get<double>();
+    if (std::abs(v - want) <= 1e-9 * std::abs(want)) return;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  ": derived, not an input (tensile_strength = %.6g Pa amounts to %.6g Pa in "
+                  "uniaxial strain); set tensile_strength = %.6g Pa for this spall strength, or "
+                  "leave spall_strength out",
+                  m.tensileStrength, want, v > 0.0 ? tensileStrengthFor(m, v) : 0.0);
+    r.fail(p, p + " = " + shown(*given) + buf);
+}
+
 std::vector<std::string> presetNames() {
     std::vector<std::string> names;
     for (const auto& [name, m] : materialPresets()) names.push_back(name);
@@ -116,6 +159,7 @@ MaterialDesc readMaterial(const Reader& r, const Json& obj, const std::string& k
     std::vector<std::string> keys{"preset", "description"};
     for (const auto& f : kMaterialFields) keys.emplace_back(f.key);
     keys.emplace_back("scatter");
+    keys.emplace_back(kSpallStrength);
     r.checkKeys(obj, path, keys);
     const auto& presets = materialPresets();
     std::string preset;
@@ -137,6 +181,7 @@ MaterialDesc readMaterial(const Reader& r, const Json& obj, const std::string& k
     if (const Json* scatter = r.object(obj, path, "scatter"))
         readScatter(r, *scatter, join(path, "scatter"), m);
     m.description = r.stringField(obj, path, "description", m.description);
+    checkSpallStrength(r, obj, path, m);
     return m;
 }
 
@@ -169,6 +214,7 @@ Json writeMaterial(const MaterialDesc& m) {
     if (!m.description.empty()) mj["description"] = m.description;
     writeFields(materialFields(), m, mj);
     mj["scatter"] = {{"distribution", scatterKind(m.scatter).name}, {"width", m.scatterWidth}};
+    if (m.tensileStrength > 0.0) mj[kSpallStrength] = spallStrength(m, m.tensileStrength);
     return mj;
 }
 

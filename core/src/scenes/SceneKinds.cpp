@@ -9,7 +9,8 @@ namespace mca {
 
 namespace {
 // In the order of SceneType.
-const std::array<const SceneKind*, 3> kKinds{&kChainKind, &kCompressionKind, &kPenetrationKind};
+const std::array<const SceneKind*, 4> kKinds{&kChainKind, &kCompressionKind, &kPenetrationKind,
+                                             &kPlateImpactKind};
 } // namespace
 
 std::span<const SceneKind* const> sceneKinds() {

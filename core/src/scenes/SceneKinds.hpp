@@ -9,5 +9,6 @@ namespace mca {
 extern const SceneKind kChainKind;       // Chain.cpp
 extern const SceneKind kCompressionKind; // Compression.cpp
 extern const SceneKind kPenetrationKind; // Penetration.cpp
+extern const SceneKind kPlateImpactKind; // PlateImpact.cpp
 
 } // namespace mca

@@ -11,6 +11,9 @@
 //       von Mises and mean stresses; alpha = 1 reduces it to von Mises.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 namespace mca::laws {
 
 inline bool tensileFracture(double sigma, double tensileStrength, double weakest) {
@@ -34,6 +37,24 @@ inline double druckerPragerStress(double tensileStrength, double compressiveStre
 inline bool druckerPragerFracture(double equivalentStress, double compressiveStrength,
                                   double weakest) {
     return compressiveStrength > 0.0 && equivalentStress >= compressiveStrength * weakest;
+}
+
+// The macroscopic spall strength that criterion (a) amounts to in uniaxial strain (docs/
+// formulation.md 6.8): the tensile sigma_yy at which the most loaded pair, at `pairAngle` (radians)
+// from the load axis, carries sigma_t. Its normal stress is sigma_yy - sin^2 (sigma_yy -
+// sigma_xx). Elastic from rest, sigma_xx = sigma_yy (K - 2G/3) / (K + 4G/3) (tension is linear in
+// K); but a plate shocked past its HEL reaches tension on the yield surface, sigma_yy - sigma_xx =
+// Y, which gives sigma_t + Y sin^2. The smaller of the two is the one reached. The lattice at
+// orientation 0 (close-packed rows along the faces) has its most loaded pairs 30 degrees off the
+// load axis; at 30 one pair lies along it (the strength is then sigma_t).
+inline double uniaxialSpallStrength(double tensileStrength, double bulkModulus, double shearModulus,
+                                    double yieldStress, double pairAngle) {
+    const double lateral = (bulkModulus - 2.0 * shearModulus / 3.0) /
+                           (bulkModulus + 4.0 * shearModulus / 3.0); // sigma_xx / sigma_yy
+    const double c = std::cos(pairAngle), s = std::sin(pairAngle);
+    const double elastic = tensileStrength / (c * c + lateral * s * s);
+    const double onYield = tensileStrength + yieldStress * s * s;
+    return std::min(elastic, onYield);
 }
 
 } // namespace mca::laws

@@ -2,10 +2,10 @@
 # benchmark suites (mca_bench, bench/) and its helpers (mca_cli, cli/), none of which links a GUI
 # library: it runs without a display.
 add_executable(mca mca_main.cpp)
-target_link_libraries(mca PRIVATE mca_core mca_results mca_bench mca_cli CLI11::CLI11)
+target_link_libraries(mca PRIVATE mca_core mca_results mca_bench mca_cli mca_study CLI11::CLI11)
 mca_set_warnings(mca)
 install(TARGETS mca RUNTIME DESTINATION bin)
-install(DIRECTORY ${MCA_RESOURCE_DIR}/scenes DESTINATION share/mca-studio)
+install(DIRECTORY ${MCA_RESOURCE_DIR}/scenes ${MCA_RESOURCE_DIR}/studies DESTINATION share/mca-studio)
 
 # `mca-studio` (the GUI and its batch picture mode) links mca_ui, which alone links VTK.
 if(MCA_BUILD_GUI)

@@ -6,11 +6,15 @@
 //   mca export DIR [--vtp OUTDIR] [--xdmf]  results.h5 as VTK XML PolyData + .pvd, or its .xdmf
 //   mca validate SCENE.json [--set KEY=VALUE ...]
 //   mca bench [NAME] [--csv FILE] [--quick] [--out DIR]
+//   mca study STUDY.json --out DIR [--jobs N] [--set KEY=VALUE ...] [--mpi]   (docs/studies.md)
 //
 // Exit codes: 0 success, 2 invalid input (the message names the field), 3 the run became unstable
-// (the message says where and when; the files written so far stay valid).
+// (the message says where and when; the files written so far stay valid); for a study, 3 when
+// some of its runs failed or became unstable.
 #include "Bench.hpp"
+#include "Mpi.hpp"
 #include "RunImage.hpp"
+#include "Runner.hpp"
 
 #include "mca/Measures.hpp"
 #include "mca/Run.hpp"
@@ -304,6 +308,27 @@ int main(int argc, char** argv) {
     bench->add_option("--steps", benchOptions.steps, "throughput: steps per case (default: per scene)")
         ->check(CLI::Range(1LL, 100000000LL));
 
+    CLI::App* studyCmd =
+        app.add_subcommand("study", "Run a study: a sweep, seeds, a ballistic limit");
+    mca::study::StudyOptions studyOptions;
+    bool mpi = false;
+    studyCmd->add_option("study", studyOptions.studyFile, "Study file (JSON, docs/studies.md)")
+        ->required();
+    studyCmd
+        ->add_option("--out", studyOptions.outDir,
+                     "Directory of the study (a rerun keeps its finished runs)")
+        ->required();
+    studyCmd
+        ->add_option("--jobs", studyOptions.jobs, "Runs at once, one core each (default: cores)")
+        ->check(CLI::Range(1, 4096));
+    studyCmd
+        ->add_option("--threads", studyOptions.threads, "Solver threads of each run (default 1)")
+        ->check(CLI::Range(1, 1024));
+    studyCmd
+        ->add_option("--set", studyOptions.sets, "Override a field of the base scene: KEY=VALUE")
+        ->allow_extra_args(false);
+    studyCmd->add_flag("--mpi", mpi, "Hand the runs out over MPI (under mpirun; rank 0 leads)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -317,6 +342,11 @@ int main(int argc, char** argv) {
             return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes, image, imageField,
                           resumeDir);
         if (*exp) return cmdExport(exportDir, vtpDir, xdmf);
+        if (*studyCmd) {
+            const auto callbacks = mca::study::terminalCallbacks();
+            return mpi ? mca::study::runStudyMpi(studyOptions, callbacks)
+                       : mca::study::runStudy(studyOptions, callbacks);
+        }
         if (*validate) return cmdValidate(scenePath, overrides);
         if (*bench) {
             benchOptions.name = benchName;
@@ -325,6 +355,9 @@ int main(int argc, char** argv) {
             benchOptions.threads = threads;
             return mca::bench::run(benchOptions);
         }
+    } catch (const mca::study::StudyError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitInvalid;
     } catch (const mca::SceneError& e) {
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;

@@ -1,20 +1,21 @@
-// `mca bench table1`: the seed's Table 1 (docs/validation.md 5). The penetration scene at plate
-// thicknesses 15-40 mm, several strength-scatter seeds each, run in parallel (one run per core, each
+// `mca bench table1`: the seed's Table 1 (docs/validation.md 5). A thin wrapper of the study
+// resources/studies/table1.json (docs/studies.md): the penetration scene at plate thicknesses
+// 15-40 mm, several strength-scatter seeds each, run in parallel (one process per core, each
 // single-threaded); prints the mean and spread of dU/U0 and dl/l0 beside the seed's MCA row and the
-// 25 mm experiment, writes every run's files under --out, the table as CSV (--csv) and the rod
-// velocity-time histories (the seed's Fig. 5) as <out>/fig5.csv.
+// 25 mm experiment, leaves the study's files under --out (study.csv, the runs' directories; a rerun
+// keeps the finished runs), the table as CSV (--csv) and the rod velocity-time histories (the
+// seed's Fig. 5) as <out>/fig5.csv.
 #include "Bench.hpp"
 
-#include "mca/Run.hpp"
+#include "Runner.hpp"
+
 #include "mca/SceneIO.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -40,15 +41,35 @@ struct Case {
 // Seed MCA row of Table 1, by thickness in mm.
 double seedVelocity(int mm) {
     switch (mm) {
-    case 15: return 0.04; case 20: return 0.05; case 25: return 0.06;
-    case 30: return 0.08; case 35: return 0.10; case 40: return 0.12;
+    case 15:
+        return 0.04;
+    case 20:
+        return 0.05;
+    case 25:
+        return 0.06;
+    case 30:
+        return 0.08;
+    case 35:
+        return 0.10;
+    case 40:
+        return 0.12;
     }
     return NAN;
 }
 double seedLength(int mm) {
     switch (mm) {
-    case 15: return 0.20; case 20: return 0.21; case 25: return 0.23;
-    case 30: return 0.26; case 35: return 0.30; case 40: return 0.39;
+    case 15:
+        return 0.20;
+    case 20:
+        return 0.21;
+    case 25:
+        return 0.23;
+    case 30:
+        return 0.26;
+    case 35:
+        return 0.30;
+    case 40:
+        return 0.39;
     }
     return NAN;
 }
@@ -100,74 +121,82 @@ void meanSd(const std::vector<double>& x, double& mean, double& sd) {
 int table1(const Options& options) {
     Options o = options;
     if (o.outDir.empty()) o.outDir = "out/bench-table1";
-    const std::string scenePath =
-        o.scene.empty() ? std::string(MCA_RESOURCE_DIR) + "/scenes/penetration.json" : o.scene;
-    const SceneDesc base = loadScene(scenePath, o.overrides); // SceneError reaches main: exit 2
-    const std::vector<int> mm = o.quick ? std::vector<int>{15, 40} : std::vector<int>{15, 20, 25, 30, 35, 40};
+    const std::string studyPath = std::string(MCA_RESOURCE_DIR) + "/studies/table1.json";
+    study::StudySpec spec = study::loadStudy(studyPath, o.overrides); // StudyError: exit 2
+    if (!o.scene.empty()) {
+        (void)loadScene(o.scene); // SceneError reaches main: exit 2
+        spec.scenePath = std::filesystem::absolute(o.scene).string();
+        std::ifstream in(o.scene, std::ios::binary);
+        std::stringstream text;
+        text << in.rdbuf();
+        spec.sceneText = text.str();
+    }
+    const SceneDesc base = parseScene(spec.sceneText, spec.scenePath, spec.sets);
+    // The study's thicknesses (15-40 mm), the thinnest and the thickest with --quick: the values
+    // of the file, so that the runs are the study's, bit for bit.
+    auto& values = spec.vary.front().values;
+    if (o.quick) values = {values.front(), values.back()};
+    std::vector<int> mm;
+    for (const auto& v : values) mm.push_back(static_cast<int>(std::lround(v.get<double>() * 1e3)));
     const int seeds = o.quick ? std::min(o.seeds, 2) : o.seeds;
-    std::vector<Case> cases;
-    for (int t : mm)
-        for (int s = 1; s <= seeds; ++s) {
-            Case c;
-            c.thickness = t * 1e-3;
-            c.seed = static_cast<std::uint64_t>(s);
-            c.dir = fs::path(o.outDir) / ("T" + std::to_string(t) + "mm-seed" + std::to_string(s));
-            cases.push_back(std::move(c));
-        }
+    spec.seeds.clear();
+    for (int k = 1; k <= seeds; ++k) spec.seeds.push_back(static_cast<std::uint64_t>(k));
     const unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs)
                                      : std::max(1u, std::thread::hardware_concurrency());
-    std::printf("table1: %s, %zu runs (%zu thicknesses x %d seeds), %u at a time, files in %s\n",
-                scenePath.c_str(), cases.size(), mm.size(), seeds, jobs, o.outDir.c_str());
+    std::printf("table1: %s (%s), %zu runs (%zu thicknesses x %d seeds), %u at a time, files in "
+                "%s\n",
+                studyPath.c_str(), spec.scenePath.c_str(),
+                mm.size() * static_cast<std::size_t>(seeds), mm.size(), seeds, jobs,
+                o.outDir.c_str());
     std::fflush(stdout);
 
-    std::atomic<std::size_t> next{0};
-    std::mutex printMutex;
-    auto worker = [&] {
-        for (std::size_t k; (k = next++) < cases.size();) {
-            Case& c = cases[k];
-            SceneDesc s = base;
-            s.penetration.plates.front().thickness = c.thickness;
-            s.solver.seed = c.seed;
-            RunOptions ro;
-            ro.outDir = c.dir.string();
-            ro.overwrite = true;
-            try {
-                const RunReport r = runScene(s, ro);
-                const auto& j = r.summary;
-                c.ok = r.status == RunReport::Status::Completed;
-                c.message = r.message;
-                c.dU = j["velocity_drop_ratio"].get<double>();
-                c.dl = j["length_loss_ratio"].get<double>();
-                c.wall = j["wall_seconds"].get<double>();
-                c.rate = j["automaton_steps_per_second"].get<double>();
-                c.perforated = j["perforated"].get<bool>();
-                c.deflection = j["max_lateral_deflection"].get<double>();
-                c.entryLip = j["entry_lip_height"].get<double>();
-                c.exitLip = j["exit_lip_height"].get<double>();
-                readHistory(c.dir / "history.csv", c);
-            } catch (const std::exception& e) {
-                c.message = e.what();
-            }
-            std::lock_guard lock(printMutex);
-            std::printf("  %2.0f mm seed %llu: dU/U0 %.4f  dl/l0 %.4f  %s  %.1f s  %s\n",
-                        c.thickness * 1e3, static_cast<unsigned long long>(c.seed), c.dU, c.dl,
-                        c.perforated ? "perforated" : "stopped", c.wall, c.message.c_str());
-            std::fflush(stdout);
+    std::vector<Case> cases;
+    study::StudyCallbacks cb;
+    cb.onRun = [&](const std::vector<study::RunSpec>& runs,
+                   const std::vector<study::RunResult>& results, std::size_t k) {
+        Case c;
+        c.thickness = runs[k].values.front().second.get<double>();
+        c.seed = runs[k].seed.value_or(0);
+        c.dir = fs::path(o.outDir) / runs[k].dir;
+        const auto& r = results[k];
+        c.ok = r.status == study::RunResult::Status::Completed;
+        c.message = r.message;
+        if (r.summary.is_object() && r.summary.contains("velocity_drop_ratio")) {
+            const auto& j = r.summary;
+            c.dU = j["velocity_drop_ratio"].get<double>();
+            c.dl = j["length_loss_ratio"].get<double>();
+            c.wall = j["wall_seconds"].get<double>();
+            c.rate = j["automaton_steps_per_second"].get<double>();
+            c.perforated = j["perforated"].get<bool>();
+            c.deflection = j["max_lateral_deflection"].get<double>();
+            c.entryLip = j["entry_lip_height"].get<double>();
+            c.exitLip = j["exit_lip_height"].get<double>();
+            readHistory(c.dir / "history.csv", c);
         }
+        std::printf("  %2.0f mm seed %llu: dU/U0 %.4f  dl/l0 %.4f  %s  %.1f s%s  %s\n",
+                    c.thickness * 1e3, static_cast<unsigned long long>(c.seed), c.dU, c.dl,
+                    c.perforated ? "perforated" : "stopped", c.wall, r.kept ? " (kept)" : "",
+                    c.message.c_str());
+        std::fflush(stdout);
+        cases.push_back(std::move(c));
     };
-    std::vector<std::thread> pool;
-    for (unsigned k = 0; k < jobs; ++k) pool.emplace_back(worker);
-    for (auto& th : pool) th.join();
+    study::StudyOptions so;
+    so.outDir = o.outDir;
+    so.jobs = static_cast<int>(jobs);
+    study::runStudy(std::move(spec), so, cb);
 
-    std::printf("\n%-6s %-17s %-8s %-17s %-8s %-11s %-12s %-10s %-10s %-9s\n", "mm", "dU/U0 mean+-sd",
-                "seed MCA", "dl/l0 mean+-sd", "seed MCA", "perforated", "deflect mm", "entry mm",
-                "exit mm", "wall s");
+    std::printf("\n%-6s %-17s %-8s %-17s %-8s %-11s %-12s %-10s %-10s %-9s\n", "mm",
+                "dU/U0 mean+-sd", "seed MCA", "dl/l0 mean+-sd", "seed MCA", "perforated",
+                "deflect mm", "entry mm", "exit mm", "wall s");
     std::ofstream csv;
     if (!o.csvPath.empty()) {
         csv.open(o.csvPath);
-        csv << "thickness_m,seeds,velocity_drop_ratio_mean,velocity_drop_ratio_sd,seed_mca_velocity_drop_ratio,"
-               "length_loss_ratio_mean,length_loss_ratio_sd,seed_mca_length_loss_ratio,perforated_runs,"
-               "max_lateral_deflection_mean_m,entry_lip_height_mean_m,exit_lip_height_mean_m,wall_seconds_mean,"
+        csv << "thickness_m,seeds,velocity_drop_ratio_mean,velocity_drop_ratio_sd,seed_mca_"
+               "velocity_drop_ratio,"
+               "length_loss_ratio_mean,length_loss_ratio_sd,seed_mca_length_loss_ratio,perforated_"
+               "runs,"
+               "max_lateral_deflection_mean_m,entry_lip_height_mean_m,exit_lip_height_mean_m,wall_"
+               "seconds_mean,"
                "automaton_steps_per_second_mean\n";
     }
     std::vector<double> meanU;
@@ -200,7 +229,8 @@ int table1(const Options& options) {
         meanSd(wall, mw, sw);
         meanSd(rate, mr, sr);
         meanU.push_back(mu);
-        std::printf("%-6d %.4f +- %.4f  %-8.2f %.4f +- %.4f  %-8.2f %d/%-9zu %-12.2f %-10.2f %-10.2f %-9.1f\n",
+        std::printf("%-6d %.4f +- %.4f  %-8.2f %.4f +- %.4f  %-8.2f %d/%-9zu %-12.2f %-10.2f "
+                    "%-10.2f %-9.1f\n",
                     t, mu, su, seedVelocity(t), ml, sl, seedLength(t), perforated, dU.size(),
                     md * 1e3, me * 1e3, mx * 1e3, mw);
         if (csv)
@@ -208,7 +238,8 @@ int table1(const Options& options) {
                 << ',' << ml << ',' << sl << ',' << seedLength(t) << ',' << perforated << ',' << md
                 << ',' << me << ',' << mx << ',' << mw << ',' << mr << '\n';
     }
-    std::printf("25 mm: experiment (Fomin et al. 1999) 0.05 / 0.24; EPIC (Johnson et al. 1990) 0.02 / 0.19\n");
+    std::printf("25 mm: experiment (Fomin et al. 1999) 0.05 / 0.24; EPIC (Johnson et al. 1990) "
+                "0.02 / 0.19\n");
     // Monotone: every thickness slows the rod more than the thinner one. Faster than linear: the
     // least-squares parabola through (thickness, mean dU/U0) curves upwards (the seed's Fig. 5),
     // which is robust to the seed-to-seed noise of single second differences.
@@ -232,7 +263,8 @@ int table1(const Options& options) {
                    m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                    m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
         };
-        double c[3][3] = {{a[0][0], a[0][1], r[0]}, {a[1][0], a[1][1], r[1]}, {a[2][0], a[2][1], r[2]}};
+        double c[3][3] = {
+            {a[0][0], a[0][1], r[0]}, {a[1][0], a[1][1], r[1]}, {a[2][0], a[2][1], r[2]}};
         curvature = 2.0 * det3(c) / det3(a); // d2(dU/U0)/dh2, 1/m^2
     }
     std::printf("dU/U0 monotone in thickness: %s; final velocity falling faster than linearly: %s "

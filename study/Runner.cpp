@@ -45,6 +45,12 @@ std::string lastErrorLine(const fs::path& log) {
     return mcaLine.empty() ? last : mcaLine;
 }
 
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 std::string formatDuration(double s) {
     char buf[32];
     if (!std::isfinite(s) || s < 0) return "?";
@@ -363,8 +369,8 @@ private:
         const int steps = static_cast<int>(std::ceil(std::log2((se.high - se.low) / se.tolerance)));
         expected_ = spec_.seeds.size() * static_cast<std::size_t>(2 + std::max(0, steps));
         say("study " + spec_.name + ": ballistic limit, bisection on " + se.field + " from " +
-            std::to_string(se.low) + " to " + std::to_string(se.high) + " to within " +
-            std::to_string(se.tolerance) + ", " + std::to_string(spec_.seeds.size()) +
+            num(se.low) + " to " + num(se.high) + " to within " +
+            num(se.tolerance) + ", " + std::to_string(spec_.seeds.size()) +
             " replicas per velocity (about " + std::to_string(expected_) + " runs), " +
             ex_.where() + ", files in " + o_.outDir);
         const auto ends = evaluate({se.low, se.high});
@@ -378,8 +384,8 @@ private:
         if (ends[0] >= 0.5 || ends[1] < 0.5) {
             writeTable();
             throw StudyError(spec_.file + ": search: no bracketing: at low = " +
-                             std::to_string(se.low) + " " + shareText(ends[0]) +
-                             ", at high = " + std::to_string(se.high) + " " + shareText(ends[1]) +
+                             num(se.low) + " " + shareText(ends[0]) +
+                             ", at high = " + num(se.high) + " " + shareText(ends[1]) +
                              "; the ballistic limit needs low stopped and high perforated (" +
                              (ends[0] >= 0.5 ? "lower search.low" : "raise search.high") +
                              "); the end runs are in study.csv");
@@ -389,7 +395,7 @@ private:
             const double mid = 0.5 * (lo + hi);
             const double share = evaluate({mid})[0];
             if (std::isnan(share)) {
-                say("no run at " + se.field + " = " + std::to_string(mid) +
+                say("no run at " + se.field + " = " + num(mid) +
                     " completed: the search stops here (study.csv)");
                 writeTable();
                 return kExitRunsFailed;

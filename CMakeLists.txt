@@ -56,6 +56,7 @@ add_subdirectory(app)
 if(MCA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/study)
 endif()
 
 include(packaging/CPackConfig.cmake)

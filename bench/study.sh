@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A study's throughput against its number of jobs (docs/studies.md "Throughput"): the same study
-# (default tests/data/study-2x2.json, widened to RUNS runs by seeds, default 8) run from scratch
+# (default tests/study/data/study-2x2.json, widened to RUNS runs by seeds, default 8) run from scratch
 # with --jobs 1, 2, ... up to JOBS (default: the core count), and with MPI (mpirun -np N --mpi)
 # when this mca was built with it. Prints runs per minute and the speed-up over one job. A
 # benchmark, not a test: the machine should be otherwise idle.
@@ -14,7 +14,7 @@ maxjobs=${JOBS:-$(nproc)}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 seeds=$(seq -s, 1 $(( (runs + 1) / 2 )))
-python3 - "$here/tests/data/study-2x2.json" "$tmp/study.json" "$seeds" "$here" <<'PY'
+python3 - "$here/tests/study/data/study-2x2.json" "$tmp/study.json" "$seeds" "$here" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 s["scene"] = sys.argv[4] + "/resources/scenes/penetration.json"

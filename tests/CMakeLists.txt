@@ -38,19 +38,6 @@ mca_add_test(tst_Laws LABEL core)
 mca_add_test(tst_Results LABEL core)
 target_link_libraries(tst_Results PRIVATE mca_results)
 add_dependencies(tst_Results mca)
-# tst_Study: `mca study`, locally and (built with MPI) under mpirun -np 2; QImage reads its PNGs.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Gui)
-mca_add_test(tst_Study LABEL core TIMEOUT 400)
-target_link_libraries(tst_Study PRIVATE Qt6::Gui)
-add_dependencies(tst_Study mca)
-set(MCA_MPIRUN "")
-if(MCA_WITH_MPI)
-  find_program(MCA_MPIRUN_PROGRAM NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
-  if(MCA_MPIRUN_PROGRAM)
-    set(MCA_MPIRUN ${MCA_MPIRUN_PROGRAM})
-  endif()
-endif()
-target_compile_definitions(tst_Study PRIVATE MCA_MPIRUN="${MCA_MPIRUN}")
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (docs/architecture.md traps: a shown QOpenGLWidget crashes Qt 6.4 under

@@ -2,15 +2,17 @@
 // it. Its files are read with Qt (CSV by hand, JSON by QJsonDocument, PNG by QImage), never by the
 // code under test.
 //
-// Covers: a 2 x 2 study (two thicknesses, two seeds, d = 1 mm: tests/data/study-2x2.json) with
+// Covers: a 2 x 2 study (two thicknesses, two seeds, d = 1 mm: tests/study/data/study-2x2.json)
+// with
 // --jobs 2 agrees with each run's summary.json and with a plain `mca run` of one of its runs, and
 // under `mpirun -np 2 ... --mpi` gives the same study.csv values (every column but the run's cost:
 // wall_seconds, automaton_steps_per_second, stage_seconds.*); killed after its first run, a rerun
 // keeps that run (its summary.json byte for byte) and redoes only the others; a failing run is
 // recorded and does not stop the others; the ballistic-limit search on a coarse scene
-// (tests/data/study-ballistic.json) brackets, converges to its tolerance and its Lambert-Jonas fit
-// passes through the mean residual velocity of every velocity within its scatter; "no bracketing"
-// and bad study files exit 2, naming the key and value, with nothing run or written.
+// (tests/study/data/study-ballistic.json) brackets, converges to its tolerance and its
+// Lambert-Jonas fit passes through the mean residual velocity of every velocity within its scatter;
+// "no bracketing" and bad study files exit 2, naming the key and value, with nothing run or
+// written.
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
@@ -148,12 +150,13 @@ int finishedRuns(const QString& dir) {
     return n;
 }
 
-// A copy of a study file with one change, written beside the original (its paths are relative).
-QString variant(const QString& base, const QString& name,
+// A copy of a study file with one change, in `dir`, its scene path made absolute.
+QString variant(const QString& dir, const QString& base, const QString& name,
                 const std::function<void(QJsonObject&)>& change) {
     QJsonObject o = readJson(kData + "/" + base);
+    o["scene"] = kSourceDir + "/resources/scenes/penetration.json";
     change(o);
-    const QString path = kData + "/_" + name + ".json";
+    const QString path = dir + "/" + name + ".json";
     QFile f(path);
     f.open(QIODevice::WriteOnly | QIODevice::Truncate);
     f.write(QJsonDocument(o).toJson());
@@ -167,13 +170,8 @@ class TestStudy : public QObject {
 
 private:
     QTemporaryDir tmp_;
-    QStringList variants_;
 
 private slots:
-    void cleanupTestCase() {
-        for (const QString& v : variants_) QFile::remove(v);
-    }
-
     // The 2 x 2 study with --jobs 2: four completed runs whose study.csv rows are their
     // summary.json, and one of them equal to a plain `mca run` of its scene.
     void gridWithJobs() {
@@ -306,14 +304,13 @@ private slots:
     // A run that fails (its step budget is too small) is recorded as failed; the other completes;
     // the study exits 3.
     void failedRunRecorded() {
-        const QString file = variant("study-2x2.json", "failing", [](QJsonObject& o) {
+        const QString file = variant(tmp_.path(), "study-2x2.json", "failing", [](QJsonObject& o) {
             o["vary"] = QJsonObject{{"solver.max_steps", QJsonArray{10, 1e9}}};
             o["seeds"] = QJsonArray{1};
             QJsonObject set = o["set"].toObject();
             set["penetration.plates.0.thickness"] = 0.008;
             o["set"] = set;
         });
-        variants_ << file;
         const QString out = tmp_.filePath("failing");
         const Result r = mca({"study", file, "--out", out, "--jobs", "2"});
         QVERIFY2(r.exited(3), qPrintable(r.describe()));
@@ -380,14 +377,14 @@ private slots:
 
     // No bracketing: both ends perforate: exit 2, naming it; the end runs are recorded.
     void noBracketing() {
-        const QString file = variant("study-ballistic.json", "nobracket", [](QJsonObject& o) {
-            QJsonObject s = o["search"].toObject();
-            s["low"] = 800;
-            s["high"] = 900;
-            s["replicas"] = 1;
-            o["search"] = s;
-        });
-        variants_ << file;
+        const QString file =
+            variant(tmp_.path(), "study-ballistic.json", "nobracket", [](QJsonObject& o) {
+                QJsonObject s = o["search"].toObject();
+                s["low"] = 800;
+                s["high"] = 900;
+                s["replicas"] = 1;
+                o["search"] = s;
+            });
         const QString out = tmp_.filePath("nobracket");
         const Result r = mca({"study", file, "--out", out, "--jobs", "2"});
         QVERIFY2(r.exited(2), qPrintable(r.describe()));
@@ -403,8 +400,7 @@ private slots:
         QTest::addColumn<QStringList>("expected"); // all in the message
         auto add = [&](const char* name, const std::function<void(QJsonObject&)>& change,
                        const QStringList& expected) {
-            const QString f = variant("study-2x2.json", name, change);
-            variants_ << f;
+            const QString f = variant(tmp_.path(), "study-2x2.json", name, change);
             QTest::newRow(name) << f << expected;
         };
         add("misspelt path",

@@ -134,7 +134,23 @@ void Simulation::stageAutomatonStress() {
                 if (!r.yielded) continue;
                 // Without a shift (sides in too few directions) the sides alone are scaled.
                 if (!sideShift(pairs, a, inc, k, g, r.factor, b)) b[0] = b[1] = b[2] = 0.0;
-                const double w = returnDissipation(k, r.factor, b);
+                double w = returnDissipation(k, r.factor, b);
+                // A return dissipates [CHOICE]: where the whole shift would store more in the
+                // sides than the return takes out of them (a lattice distorted far past the shock's
+                // few per cent, where G is large), only the part lambda B that keeps the
+                // dissipation >= 0 is added, and that automaton's deviator stays above the yield
+                // surface by (1 - lambda)(1 - M) G. The dissipation is concave in lambda (the
+                // shift enters as (a + lambda beta)(c - lambda beta)): three values give it.
+                if (w < 0.0) {
+                    const double full[3] = {b[0], b[1], b[2]};
+                    const double none[3] = {0.0, 0.0, 0.0};
+                    const double half[3] = {0.5 * b[0], 0.5 * b[1], 0.5 * b[2]};
+                    const double w0 = returnDissipation(k, r.factor, none);
+                    const double wh = returnDissipation(k, r.factor, half);
+                    const double lambda = laws::largestNonNegative(w0, wh, w);
+                    for (int c = 0; c < 3; ++c) b[c] = lambda * full[c];
+                    w = lambda > 0.0 ? returnDissipation(k, r.factor, b) : w0;
+                }
                 s.plasticWork += w;
                 // Plastic dissipation >= 0 per automaton, checked (beyond round-off).
                 const double scale = a.volume0[k] * yield * yield / (2.0 * m.shearModulus);

@@ -11,6 +11,9 @@
 // hardening (tst_Laws pins this; a known gap, docs/physics-notes.md).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <cmath>
 
 namespace mca::laws {
@@ -82,6 +85,28 @@ inline double shiftTangential(const double* b, double nx, double ny) {
 inline double vonMisesPlaneStrain(double dxx, double dyy, double dxy) {
     const double zz = -(dxx + dyy);
     return std::sqrt(1.5 * (dxx * dxx + dyy * dyy + zz * zz + 2.0 * dxy * dxy));
+}
+
+// The largest lambda in [0, 1] at which the quadratic through f(0) = f0, f(1/2) = fh, f(1) = f1
+// is >= 0, for f(0) >= 0 (0 when f0 < 0 too): the share of the side shift a return can take and
+// still dissipate (step/AutomatonStress.cpp).
+inline double largestNonNegative(double f0, double fh, double f1) {
+    if (f1 >= 0.0) return 1.0;
+    if (f0 < 0.0) return 0.0;
+    // f(l) = f0 + b l + c l^2 with b = 4 fh - 3 f0 - f1, c = 2 (f0 + f1 - 2 fh).
+    const double b = 4.0 * fh - 3.0 * f0 - f1, c = 2.0 * (f0 + f1 - 2.0 * fh);
+    if (std::abs(c) < 1e-300) return b < 0.0 ? std::clamp(-f0 / b, 0.0, 1.0) : 1.0;
+    const double disc = b * b - 4.0 * c * f0;
+    if (disc < 0.0) return 0.0;
+    // The root between 0 and 1 where f falls through 0 (f0 >= 0 > f1).
+    const double sq = std::sqrt(disc);
+    const double r1 = (-b - sq) / (2.0 * c), r2 = (-b + sq) / (2.0 * c);
+    double best = 0.0;
+    for (const double r : {r1, r2})
+        if (r >= 0.0 && r <= 1.0) best = std::max(best, r);
+    // Round-off can leave f(best) a hair below 0: step back until it is not.
+    for (int k = 0; k < 4 && f0 + b * best + c * best * best < 0.0; ++k) best *= 1.0 - 1e-9;
+    return best;
 }
 
 } // namespace mca::laws

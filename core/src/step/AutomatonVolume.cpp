@@ -83,13 +83,19 @@ struct VolumeParams {
             b2 += gxy * e;
         });
         const MaterialModel& m = mat[a.material[k]];
+        // What the motion alone did to eps_v this step: with the offset as it was. The fade is not
+        // a strain of the automaton: its jump enters eps_v (and sigma_m) but neither the rate
+        // the bulk viscosity sees nor dEpsV, which the deviatoric split of the sides subtracts
+        // (stagePairTrialStress); counted, the fade booked viscous work no motion did and gave
+        // the sides a deviator no pair strain made (docs/physics-notes.md "Energy bookkeeping").
+        const double moved = (vol + std::max(0.0, a.volOffset[k])) / a.volume0[k];
         vol = fadeOffset(a, m, k, vol, fadeWork);
         a.volSum[k] = vol;
         const double ev = vol / a.volume0[k];
         const double tangent = m.response.tangent(ev);
         a.tangentK[k] = tangent;
         if (ev < 0.0) maxStiff = std::max(maxStiff, tangent / m.density);
-        const double dev = ev - a.epsV[k];
+        const double dev = moved - a.epsV[k];
         a.dEpsV[k] = dev;
         a.epsV[k] = ev;
         const double rate = dev * invDt;

@@ -1,22 +1,26 @@
 // mca: the command-line solver (docs/architecture.md "Command-line contract").
 //
 //   mca run SCENE.json [--out DIR] [--set KEY=VALUE ...] [--threads N] [--profile-times T,...]
-//           [--image FILE.png [--image-field NAME]]
+//           [--image FILE.png [--image-field NAME]] [--max-memory SIZE]
 //   mca run [SCENE.json] --resume DIR      continue a stopped or killed run from its checkpoint
 //   mca export DIR [--vtp OUTDIR] [--xdmf]  results.h5 as VTK XML PolyData + .pvd, or its .xdmf
 //   mca validate SCENE.json [--set KEY=VALUE ...]
 //   mca bench [NAME] [--csv FILE] [--quick] [--out DIR]
 //   mca study STUDY.json --out DIR [--jobs N] [--set KEY=VALUE ...] [--mpi]   (docs/studies.md)
 //
-// Exit codes: 0 success, 2 invalid input (the message names the field), 3 the run became unstable
-// (the message says where and when; the files written so far stay valid); for a study, 3 when
-// some of its runs failed or became unstable.
+// Exit codes: 0 success, 2 invalid input (the message names the field; also a scene that needs more
+// memory than the machine has or --max-memory allows), 3 the run became unstable (the message says
+// where and when; the files written so far stay valid); for a study, 3 when some of its runs failed
+// or became unstable; 1 the run's files could not be written (a full disk, the directory gone;
+// nothing is left looking complete), 130/143 stopped by SIGINT/SIGTERM after a whole step (a
+// checkpoint of it written: --resume continues).
 #include "Bench.hpp"
 #include "Mpi.hpp"
 #include "RunImage.hpp"
 #include "Runner.hpp"
 
 #include "mca/Measures.hpp"
+#include "mca/Resources.hpp"
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
@@ -27,7 +31,9 @@
 #include <omp.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,6 +44,44 @@ namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitInvalid = 2;
+constexpr int kExitIo = 1;
+
+// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none has. The first one stops
+// the run after its current step; the handler is reset, so a second one ends the process at once.
+volatile std::sig_atomic_t gStopSignal = 0;
+
+extern "C" void onStopSignal(int sig) {
+    gStopSignal = sig;
+}
+
+void installStopHandlers() {
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+// A scene given by the name of a shipped one ("penetration", "chain-linear.json") that is not a
+// file here: the shipped file (mca::resourceDir(): the installed package's or the source tree's).
+std::string resolveScene(const std::string& path) {
+    std::error_code ec;
+    if (path.empty() || path.find('/') != std::string::npos || std::filesystem::exists(path, ec))
+        return path;
+    for (const std::string& name : {path, path + ".json"}) {
+        const auto shipped = std::filesystem::path(mca::resourceDir()) / "scenes" / name;
+        if (std::filesystem::is_regular_file(shipped, ec)) return shipped.string();
+    }
+    return path;
+}
+
+// Whether the scene fits in memory (--max-memory, else what the machine has); says why not.
+bool memoryFits(const std::string& scenePath, const mca::SceneDesc& scene, double maxMemory) {
+    const auto problem = mca::memoryProblem(scene, maxMemory);
+    if (problem) std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), problem->c_str());
+    return !problem;
+}
 
 std::string formatDuration(double s) {
     char buf[32];
@@ -108,7 +152,7 @@ std::string joinTimes(const std::vector<double>& t) {
 
 int cmdRun(std::string scenePath, std::vector<std::string> overrides, std::string out,
            bool overwrite, const std::vector<double>& profileTimes, const std::string& image,
-           const std::string& imageField, const std::string& resumeDir) {
+           const std::string& imageField, const std::string& resumeDir, double maxMemory) {
     if (!profileTimes.empty()) overrides.push_back("output.profile_times=" + joinTimes(profileTimes));
     // --resume DIR: the run of DIR, from its newest checkpoint, with its own scene unless one is
     // given (which must then be the same scene, resolved).
@@ -127,6 +171,8 @@ int cmdRun(std::string scenePath, std::vector<std::string> overrides, std::strin
     } else if (scenePath.empty()) {
         std::fprintf(stderr, "mca: run: a scene file is required (or --resume DIR)\n");
         return kExitInvalid;
+    } else {
+        scenePath = resolveScene(scenePath);
     }
     const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
     if (checkpoint && checkpoint->sceneJson != mca::sceneToJson(scene)) {
@@ -138,6 +184,7 @@ int cmdRun(std::string scenePath, std::vector<std::string> overrides, std::strin
                      resumeDir.c_str());
         return kExitInvalid;
     }
+    if (!memoryFits(scenePath, scene, maxMemory)) return kExitInvalid;
     // --image: checked before the run (no long run for a picture that cannot be made), drawn by
     // mca-studio's offscreen mode after it (RunImage.hpp).
     mca::cli::ImageCheck imageCheck;
@@ -174,8 +221,26 @@ int cmdRun(std::string scenePath, std::vector<std::string> overrides, std::strin
         printer.finish();
         std::fprintf(stderr, "%s\n", w.c_str());
     };
+    options.stopRequested = [] { return gStopSignal != 0; };
+    installStopHandlers();
     const mca::RunReport report = mca::runScene(scene, options);
     writer.reset(); // results.h5 closed
+    if (report.status == mca::RunReport::Status::Interrupted) {
+        printer.finish();
+        const int sig = gStopSignal;
+        const auto& s = report.summary;
+        std::fprintf(
+            stderr, "mca: %s: stopped by %s at t = %.6g s (step %lld of about %.3g s)\n",
+            scenePath.c_str(), sig == SIGINT ? "SIGINT" : "SIGTERM", s["final_time"].get<double>(),
+            static_cast<long long>(s["steps"].get<std::int64_t>()), s["end_time"].get<double>());
+        if (!out.empty())
+            std::fprintf(stderr,
+                         "mca: the results up to that step are in %s (a checkpoint of it; "
+                         "history.csv.partial, results.h5; no summary.json: the run is not "
+                         "finished); continue it with: mca run --resume %s\n",
+                         out.c_str(), out.c_str());
+        return 128 + (sig == SIGINT ? SIGINT : SIGTERM);
+    }
     if (report.status == mca::RunReport::Status::Completed) printer.completed();
     printer.finish();
     if (!out.empty()) { // ParaView's view of results.h5, beside it
@@ -231,13 +296,17 @@ int cmdExport(const std::string& dir, const std::string& vtpDir, bool xdmf) {
     return kExitOk;
 }
 
-int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides) {
-    const mca::SceneDesc scene = mca::loadScene(scenePath, overrides);
+int cmdValidate(const std::string& scenePath, const std::vector<std::string>& overrides,
+                double maxMemory) {
+    const mca::SceneDesc scene = mca::loadScene(resolveScene(scenePath), overrides);
+    if (!memoryFits(scenePath, scene, maxMemory)) return kExitInvalid;
     const auto sim = mca::buildSimulation(scene);
     const double steps = mca::estimatedSteps(scene, *sim);
-    std::printf("%s: valid %s scene \"%s\": %zu automata, %zu pairs, dt = %.4g s, about %.3g steps\n",
+    std::printf("%s: valid %s scene \"%s\": %zu automata, %zu pairs, dt = %.4g s, about %.3g steps, "
+                "about %s of memory\n",
                 scenePath.c_str(), mca::toString(scene.type), scene.name.c_str(),
-                sim->automata.size(), sim->pairs.size(), sim->dt(), steps);
+                sim->automata.size(), sim->pairs.size(), sim->dt(), steps,
+                mca::formatBytes(mca::estimateMemory(scene).bytes).c_str());
     if (const auto problem = mca::stepBudgetProblem(scene, *sim)) {
         std::fprintf(stderr, "mca: %s: %s\n", scenePath.c_str(), problem->c_str());
         return kExitInvalid;
@@ -262,7 +331,8 @@ int main(int argc, char** argv) {
 
     CLI::App* run = app.add_subcommand("run", "Run a scene to its end time");
     run->add_option("scene", scenePath,
-                    "Scene file (JSON); with --resume, DIR/scene.json by default");
+                    "Scene file (JSON), or the name of a shipped scene (penetration, ...); with "
+                    "--resume, DIR/scene.json by default");
     run->add_option("--resume", resumeDir,
                     "Continue the run in DIR from its newest checkpoint (bit for bit)");
     run->add_option("--out", outDir, "Directory for scene.json, summary.json, history.csv");
@@ -277,11 +347,22 @@ int main(int argc, char** argv) {
     run->add_flag("--overwrite", overwrite, "Replace the results of an earlier run in --out");
     run->add_option("--image", image, "Also write a PNG of the final state (drawn by mca-studio)");
     run->add_option("--image-field", imageField, "Field the --image is coloured by (default: pressure)");
+    std::string maxMemoryText;
+    auto checkSize = [](const std::string& t) -> std::string {
+        return mca::parseByteSize(t) ? ""
+                                     : "not a size: " + t + " (expected e.g. 512M, 4G, 1.5GiB)";
+    };
+    run->add_option("--max-memory", maxMemoryText,
+                    "Refuse a scene whose memory estimate exceeds SIZE (e.g. 4G; default: what "
+                    "the machine has available)")
+        ->check(checkSize);
 
     CLI::App* validate = app.add_subcommand("validate", "Check a scene without running it");
     validate->add_option("scene", scenePath, "Scene file (JSON)")->required();
     validate->add_option("--set", overrides, "Override a scene field by dotted path: KEY=VALUE")
         ->allow_extra_args(false);
+    validate->add_option("--max-memory", maxMemoryText, "As mca run --max-memory")
+        ->check(checkSize);
 
     CLI::App* exp = app.add_subcommand("export", "Export a run's results.h5 (ParaView, OVITO)");
     exp->add_option("dir", exportDir, "Run directory (holding results.h5)")->required();
@@ -336,18 +417,22 @@ int main(int argc, char** argv) {
         return rc == 0 ? kExitOk : kExitInvalid;
     }
     if (threads > 0) omp_set_num_threads(threads);
+    // A file-size limit (ulimit -f) makes a write fail with EFBIG, reported like a full disk,
+    // instead of killing the process.
+    std::signal(SIGXFSZ, SIG_IGN);
+    const double maxMemory = maxMemoryText.empty() ? 0.0 : *mca::parseByteSize(maxMemoryText);
 
     try {
         if (*run)
             return cmdRun(scenePath, overrides, outDir, overwrite, profileTimes, image, imageField,
-                          resumeDir);
+                          resumeDir, maxMemory);
         if (*exp) return cmdExport(exportDir, vtpDir, xdmf);
         if (*studyCmd) {
             const auto callbacks = mca::study::terminalCallbacks();
             return mpi ? mca::study::runStudyMpi(studyOptions, callbacks)
                        : mca::study::runStudy(studyOptions, callbacks);
         }
-        if (*validate) return cmdValidate(scenePath, overrides);
+        if (*validate) return cmdValidate(scenePath, overrides, maxMemory);
         if (*bench) {
             benchOptions.name = benchName;
             benchOptions.csvPath = csvPath;
@@ -367,6 +452,9 @@ int main(int argc, char** argv) {
     } catch (const mca::RunSetupError& e) {
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;
+    } catch (const mca::RunIoError& e) {
+        std::fprintf(stderr, "mca: %s\n", e.what());
+        return kExitIo;
     } catch (const std::invalid_argument& e) { // a valid scene the lattice builder cannot hold
         std::fprintf(stderr, "mca: %s\n", e.what());
         return kExitInvalid;

@@ -15,6 +15,7 @@
 // on PATH. Without one the suite says so and exits 4 before running anything.
 #include "Bench.hpp"
 
+#include "mca/Resources.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
@@ -225,7 +226,7 @@ std::string lastLines(const std::string& s, std::size_t n) {
 int peer(const Options& o) {
     const Lattice L =
         o.quick ? Lattice{41, 40, 0.5e-3, 200, 10.0} : Lattice{201, 200, 0.5e-3, 2000, 10.0};
-    const std::string deck = std::string(MCA_RESOURCE_DIR) + "/bench/peer-hex-lattice.lmp";
+    const std::string deck = mca::resourceDir() + "/bench/peer-hex-lattice.lmp";
     std::string why;
     const std::string lmp = findLammps(why);
     if (lmp.empty()) {

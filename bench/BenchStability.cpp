@@ -13,6 +13,7 @@
 // goes unstable is written as <out>/random/scene-NNNN.json, to replay with `mca run`.
 #include "Bench.hpp"
 
+#include "mca/Resources.hpp"
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
@@ -195,7 +196,7 @@ SceneDesc chainScene(ResponseLaw law, double u, int n) {
 // energy (not zero in plane strain; see the report of issue 6), so that normal loading shows a
 // balance error of a few per cent that is not the integrator's.
 SceneDesc latticeScene(double width, double height, double velocity) {
-    SceneDesc s = loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/compression.json");
+    SceneDesc s = loadScene(mca::resourceDir() + "/scenes/compression.json");
     s.compression.loading = CompressionDesc::Loading::Shear;
     s.name = "stability-lattice";
     s.compression.width = width;
@@ -267,7 +268,7 @@ void impactVelocity(std::vector<Row>& rows, const fs::path& out, bool quick) {
                                              : std::vector<double>{500, 1000, 1520, 2000, 3000, 5000};
     std::printf("2. impact velocity: coarse penetration (d 1 mm, plate 60x10 mm, rod 40 mm, 40 us)\n");
     for (double u : speeds) {
-        SceneDesc s = loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/penetration.json");
+        SceneDesc s = loadScene(mca::resourceDir() + "/scenes/penetration.json");
         s.solver.automatonSize = 1e-3;
         s.penetration.plates.front().width = 0.06;
         s.penetration.plates.front().thickness = 0.01;

@@ -8,6 +8,7 @@
 #include "Bench.hpp"
 
 #include "Runner.hpp"
+#include "mca/Resources.hpp"
 
 #include "mca/SceneIO.hpp"
 
@@ -121,7 +122,7 @@ void meanSd(const std::vector<double>& x, double& mean, double& sd) {
 int table1(const Options& options) {
     Options o = options;
     if (o.outDir.empty()) o.outDir = "out/bench-table1";
-    const std::string studyPath = std::string(MCA_RESOURCE_DIR) + "/studies/table1.json";
+    const std::string studyPath = mca::resourceDir() + "/studies/table1.json";
     study::StudySpec spec = study::loadStudy(studyPath, o.overrides); // StudyError: exit 2
     if (!o.scene.empty()) {
         (void)loadScene(o.scene); // SceneError reaches main: exit 2

@@ -3,6 +3,7 @@
 // thread count gives the same bits (the state hash after the last step).
 #include "Bench.hpp"
 
+#include "mca/Resources.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
 
@@ -39,7 +40,7 @@ struct Result {
 Result runCase(const Case& c, long long steps, int threads, bool fullContactSearch = false,
                bool computeQuiet = false) {
     omp_set_num_threads(threads);
-    const SceneDesc scene = loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/" + c.scene, c.overrides);
+    const SceneDesc scene = loadScene(mca::resourceDir() + "/scenes/" + c.scene, c.overrides);
     auto sim = buildSimulation(scene);
     sim->config.fullContactSearch = fullContactSearch;
     if (computeQuiet) { // Config::skipQuiet is read by initialise()
@@ -89,7 +90,7 @@ void quietBound(bool quick, int threads) {
                 "rest gone at", "exact rest", "bound", "left out", "gain", "< 1e-6 m/s", "bound");
     for (const Quiet& k : cases) {
         const SceneDesc scene =
-            loadScene(std::string(MCA_RESOURCE_DIR) + "/scenes/" + k.c.scene, k.c.overrides);
+            loadScene(mca::resourceDir() + "/scenes/" + k.c.scene, k.c.overrides);
         auto sim = buildSimulation(scene);
         const Automata& a = sim->automata;
         const std::size_t n = a.size();

@@ -62,3 +62,8 @@ target_sources(mca_core PRIVATE
   src/step/QuietSkip.cpp
   src/step/TimeStep.cpp
   src/step/Energy.cpp)
+
+# Resource limits (issue 20): the memory estimate of a scene and what the machine has.
+target_sources(mca_core PRIVATE src/Resources.cpp)
+set_property(SOURCE src/Resources.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             MCA_SOURCE_RESOURCE_DIR="${MCA_RESOURCE_DIR}")

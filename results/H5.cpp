@@ -51,12 +51,27 @@ void writeAttr(hid_t obj, const std::string& name, hid_t type, const Id& sp, con
 } // namespace
 
 void silence() {
+    // No library shutdown at exit: every file is closed by its Id before then, and HDF5 1.10's
+    // shutdown crashes (H5F__close_cb) on a file whose write failed (a full disk, a file-size
+    // limit: tst_Limits), after the run has said so and chosen its exit code. Before the first
+    // other HDF5 call, which silence() precedes everywhere.
+    static const bool noAtExit = (H5dont_atexit(), true);
+    (void)noAtExit;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // per thread in a thread-safe HDF5
 }
 
 std::string lastMessage() {
     std::string s;
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walkInnermost, &s);
+    // The file driver's write and read errors list time, descriptor, buffer and offsets before
+    // the system's reason ("... error message = 'File too large', ..."): the reason alone.
+    const std::string tag = "error message = '";
+    if (const auto at = s.find(tag); at != std::string::npos) {
+        const auto end = s.find('\'', at + tag.size());
+        const auto colon = s.find(':');
+        if (end != std::string::npos && colon != std::string::npos && colon < at)
+            s = s.substr(0, colon) + ": " + s.substr(at + tag.size(), end - at - tag.size());
+    }
     return s;
 }
 

@@ -367,14 +367,19 @@ void ResultsWriter::checkpoint(StateImage image, std::int64_t step, double time)
     });
 }
 
-void ResultsWriter::finish(bool, std::uint64_t finalStateHash) {
+void ResultsWriter::finish(bool complete, std::uint64_t finalStateHash) {
     flushRows();
-    post([this, finalStateHash] {
+    post([this, complete, finalStateHash] {
         if (!file_) return;
-        char hex[24];
-        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(finalStateHash));
-        h5::Id prov = h5::openGroup(file_->file, "provenance");
-        h5::writeAttribute(prov, "final_state_hash", std::string(hex));
+        // An interrupted run's file (complete = false) gets no final hash: it reads as a killed
+        // run's, which --resume continues.
+        if (complete) {
+            char hex[24];
+            std::snprintf(hex, sizeof hex, "%016llx",
+                          static_cast<unsigned long long>(finalStateHash));
+            h5::Id prov = h5::openGroup(file_->file, "provenance");
+            h5::writeAttribute(prov, "final_state_hash", std::string(hex));
+        }
         h5::flush(file_->file, file_->path);
         File& f = *file_;
         f.fields.clear();

@@ -38,6 +38,8 @@ mca_add_test(tst_Laws LABEL core)
 mca_add_test(tst_Results LABEL core)
 target_link_libraries(tst_Results PRIVATE mca_results)
 add_dependencies(tst_Results mca)
+mca_add_test(tst_Limits LABEL core)
+add_dependencies(tst_Limits mca)
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (docs/architecture.md traps: a shown QOpenGLWidget crashes Qt 6.4 under

@@ -10,9 +10,11 @@
 #include "mca/StateArchive.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -46,7 +48,8 @@ public:
         partial_ = finalPath;
         partial_ += ".partial";
         f_ = std::fopen(partial_.c_str(), "w");
-        if (!f_) throw RunSetupError("cannot write " + partial_.string());
+        if (!f_)
+            throw RunIoError("cannot write " + partial_.string() + ": " + std::strerror(errno));
     }
     // A resumed run: the partial file (or the final one of a run that got that far) cut back to
     // its first `bytes` bytes, written on from there.
@@ -72,17 +75,44 @@ public:
     }
     bool isOpen() const { return f_ != nullptr; }
     std::FILE* get() { return f_; }
+    // What went wrong writing it (a full disk, a file-size limit), or "" while every write has
+    // succeeded. A buffered write fails only when its buffer is flushed: flushed here.
+    std::string failure() {
+        if (!f_) return {};
+        errno = 0;
+        if (std::fflush(f_) == 0 && !std::ferror(f_)) return {};
+        return "cannot write " + partial_.string() + ": " +
+               (errno != 0 ? std::strerror(errno) : "write error");
+    }
+    // Closes it and gives it its final name; RunIoError (the file left .partial) when a write,
+    // the close or the rename fails.
     void commit() {
         if (!f_) return;
-        std::fclose(f_);
+        std::string problem = failure();
+        std::FILE* f = f_;
         f_ = nullptr;
-        fs::rename(partial_, final_);
+        errno = 0;
+        if (std::fclose(f) != 0 && problem.empty())
+            problem = "cannot write " + partial_.string() + ": " + std::strerror(errno);
+        if (!problem.empty()) throw RunIoError(problem);
+        std::error_code ec;
+        fs::rename(partial_, final_, ec);
+        if (ec)
+            throw RunIoError("cannot rename " + partial_.string() + " to " +
+                             final_.filename().string() + ": " + ec.message());
     }
 
 private:
     std::FILE* f_ = nullptr;
     fs::path final_, partial_;
 };
+
+// "1.42e-06 s" for a message.
+std::string timeText(double t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g s", t);
+    return buf;
+}
 
 void writeWholeFile(const fs::path& path, const std::string& text) {
     PartialFile f;
@@ -196,6 +226,11 @@ public:
     void commit() {
         history_.commit();
         profiles_.commit();
+    }
+    // A failed write of history.csv or profiles.csv, or "".
+    std::string failure() {
+        std::string f = history_.failure();
+        return f.empty() ? profiles_.failure() : f;
     }
 
 private:
@@ -343,6 +378,17 @@ void prepareOutputDir(const std::string& outDir, bool overwrite) {
     fs::create_directories(dir, ec);
     if (ec)
         throw RunSetupError("--out " + outDir + ": cannot create the directory: " + ec.message());
+    // Writable? (Checked by writing: permissions alone do not say it for root or a read-only
+    // mount.)
+    {
+        const fs::path probe = dir / ".mca-write-test.partial";
+        std::FILE* f = std::fopen(probe.c_str(), "w");
+        if (!f)
+            throw RunSetupError("--out " + outDir +
+                                ": cannot write into the directory: " + std::strerror(errno));
+        std::fclose(f);
+        fs::remove(probe, ec);
+    }
     // The old summary goes first, so that nothing in the directory looks complete mid-run.
     for (const char* name : kResultFiles) fs::remove(dir / name, ec);
 }
@@ -505,6 +551,7 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     };
 
     std::string failure;
+    bool interrupted = false;
     const auto loopStart = Clock::now();
     while (!reachedEndTime(*sim, endTime) && !sim->stopped()) {
         sim->step();
@@ -529,10 +576,9 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         }
         if ((sim->steps() & 63) == 0) {
             progress(false);
-            if (output) {
-                failure = output->failure();
-                if (!failure.empty()) break;
-            }
+            if (files) failure = records.failure();
+            if (output && failure.empty()) failure = output->failure();
+            if (!failure.empty()) break;
         }
         if (output && scene.output.checkpointInterval > 0 && Clock::now() >= nextCheckpoint) {
             loopBefore =
@@ -542,6 +588,10 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
             checkpoint();
             nextCheckpoint = Clock::now() + checkpointEvery;
         }
+        if (options.stopRequested && options.stopRequested() && !reachedEndTime(*sim, endTime)) {
+            interrupted = true;
+            break;
+        }
     }
     times.loopSeconds =
         loopSecondsBefore + std::chrono::duration<double>(Clock::now() - loopStart).count();
@@ -549,7 +599,33 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     // step: that state is half-updated, and the last row written (finite) stays the last one.
     const bool brokenState =
         sim->stopped() && sim->instability()->kind == Instability::Kind::NonFinite;
+    if (interrupted && !sim->stopped()) {
+        // Stopped on request after a whole step: a checkpoint of it, and the files as a killed
+        // run leaves them (no extra history row or frame, so that --resume gives the bits and
+        // the files of the uninterrupted run); no summary.json, nothing looks complete.
+        progress(true);
+        if (files && failure.empty()) failure = records.failure();
+        if (output && failure.empty()) {
+            loopBefore = times.loopSeconds;
+            wallBefore =
+                wallSecondsBefore + std::chrono::duration<double>(Clock::now() - wallStart).count();
+            checkpoint();
+            output->finish(false, sim->stateHash());
+            failure = output->failure();
+        }
+        if (!failure.empty())
+            throw RunIoError("the run was interrupted at t = " + timeText(sim->time()) +
+                             " and could not write its checkpoint: " + failure);
+        RunReport report;
+        times.wallSeconds =
+            wallSecondsBefore + std::chrono::duration<double>(Clock::now() - wallStart).count();
+        summarizeRun(report, scene, *sim, times);
+        report.status = RunReport::Status::Interrupted;
+        report.summary["status"] = "interrupted";
+        return report;
+    }
     if (!brokenState && failure.empty()) historyRow();
+    if (files && failure.empty()) failure = records.failure();
     progress(true);
     if (output && failure.empty()) {
         if (!sim->stopped()) { // the end: resumable (to nothing) and the last frame
@@ -566,10 +642,9 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
         failure = output->failure();
     }
     if (!failure.empty())
-        throw RunSetupError("the run stopped at t = " + std::to_string(sim->time()) +
-                            " s: " + failure +
-                            " (the files are left under their .partial names; the last complete "
-                            "checkpoint can be resumed)");
+        throw RunIoError("the run stopped at t = " + timeText(sim->time()) + ": " + failure +
+                         " (the files are left under their .partial names; the last complete "
+                         "checkpoint can be resumed)");
 
     RunReport report;
     nlohmann::json& s = report.summary;

@@ -35,27 +35,43 @@ struct RunProgress {
 };
 
 struct RunOptions {
-    std::string outDir;  // "" writes no files
+    std::string outDir;     // "" writes no files
     bool overwrite = false; // replace the results of an earlier run in outDir
     std::function<void(const RunProgress&)> onProgress; // about every 0.2 s of wall time
     std::function<void(const std::string&)> onWarning;  // e.g. the capped-branch warning
     RunOutput* output = nullptr;        // frames, broken pairs, checkpoints (results/); not owned
     const StateImage* resume = nullptr; // continue from this checkpoint (of this scene)
+    // Asked after every step (a signal handler's flag): true stops the run there, with a
+    // checkpoint of that step written and the files left as a killed run's (resumable, no
+    // summary.json, history.csv still .partial); the report says Interrupted.
+    std::function<bool()> stopRequested;
 };
 
 // The solver's version, as results files record it.
 const char* solverVersion();
 
 struct RunReport {
-    enum class Status { Completed, Unstable } status = Status::Completed;
-    std::string message;     // the instability's message when unstable
-    nlohmann::json summary;  // what summary.json holds
-    int exitCode() const { return status == Status::Completed ? 0 : 3; }
+    enum class Status { Completed, Unstable, Interrupted } status = Status::Completed;
+    std::string message;    // the instability's message when unstable
+    nlohmann::json summary; // what summary.json holds (not written when interrupted)
+    // 0 completed, 3 unstable; an interrupted run's code is its signal's (the CLI's: 130, 143).
+    int exitCode() const {
+        return status == Status::Completed ? 0 : status == Status::Unstable ? 3 : 1;
+    }
 };
 
 // Thrown for problems with the output directory (exists with results, cannot be written) and for
 // scenes that cannot run (too many steps); the CLI maps it to exit code 2.
 class RunSetupError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Thrown when the run's files cannot be written once it has started (a full disk, a file-size
+// limit, the output directory removed or made read-only): the message names the file and the
+// system's reason; the files are left under their .partial names, nothing looks complete. The
+// CLI maps it to exit code 1.
+class RunIoError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };

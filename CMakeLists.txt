@@ -16,6 +16,7 @@ option(MCA_BUILD_TESTS "Build the QtTest suites" ON)
 option(MCA_BUILD_GUI "Build mca_ui and mca-studio (Qt6 Widgets + VTK)" ON)
 option(MCA_MPI "Build `mca study --mpi` when MPI is found (OpenMPI: libopenmpi-dev)" ON)
 option(MCA_EXPENSIVE_CHECKS "NaN scans and pair-symmetry checks inside the step" OFF)
+option(MCA_FUZZ "libFuzzer targets of the scene and results readers (clang; fuzz/)" OFF)
 
 # Warnings are set per target, never globally, so third-party code is not affected.
 function(mca_set_warnings target)
@@ -52,6 +53,9 @@ endif()
 add_subdirectory(bench)
 add_subdirectory(cli)
 add_subdirectory(app)
+if(MCA_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(MCA_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,8 @@ namespace mca::h5 {
 
 namespace {
 
+constexpr unsigned kSwmrReadAttempts = 10;
+
 herr_t walkInnermost(unsigned n, const H5E_error2_t* e, void* out) {
     auto* s = static_cast<std::string*>(out);
     if (n == 0 && e->desc) *s = e->desc; // the innermost error is the first one walked
@@ -104,6 +106,11 @@ Id openFile(const std::string& path, unsigned flags) {
     silence();
     Id fapl = checkId(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access list");
     check(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "library bounds");
+    // A SWMR reader retries a metadata block whose checksum fails (a writer may be halfway
+    // through it) 100 times by default, sleeping longer each time: a damaged file took more
+    // than 10 s per open (found by fuzz_results). 10 attempts still ride out a torn read.
+    if (flags & H5F_ACC_SWMR_READ)
+        check(H5Pset_metadata_read_attempts(fapl, kSwmrReadAttempts), "metadata read attempts");
     return checkId(H5Fopen(path.c_str(), flags, fapl), H5Fclose, "cannot open " + path);
 }
 

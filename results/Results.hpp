@@ -137,6 +137,8 @@ public:
     void refresh();
 
 private:
+    // f(), with HDF5's errors about a damaged file as ResultsErrors naming it.
+    template <class F> auto guarded(F&& f) const -> decltype(f());
     struct Impl;
     std::unique_ptr<Impl> impl_;
     std::string path_, sceneJson_, version_;

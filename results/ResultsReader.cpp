@@ -199,11 +199,47 @@ ResultsReader::~ResultsReader() = default;
 ResultsReader::ResultsReader(ResultsReader&&) noexcept = default;
 ResultsReader& ResultsReader::operator=(ResultsReader&&) noexcept = default;
 
+// Every accessor below turns what HDF5 reports about a damaged file (a chunk that does not inflate,
+// a dataset of another shape) into a ResultsError naming the file, like the checks on open; the
+// whole-dataset reads check the dataset's size against the buffer first (a dataset with more
+// values than the reader expects would otherwise be written past its end: found by fuzz_results).
+template <class F> auto ResultsReader::guarded(F&& f) const -> decltype(f()) {
+    try {
+        return f();
+    } catch (const h5::Error& e) {
+        throw ResultsError(path_ + ": damaged (" + e.what() + ")");
+    }
+}
+
+namespace {
+
+// The values of a whole dataset: `expected` of them (0: any number, at most what the file could
+// hold uncompressed at deflate's best ratio), else a ResultsError naming the dataset.
+template <class T>
+std::vector<T> readWhole(const std::string& path, hid_t d, hid_t type, const std::string& name,
+                         std::size_t expected = 0) {
+    std::size_t n = 1;
+    for (const hsize_t e : h5::extent(d)) n *= static_cast<std::size_t>(e);
+    std::error_code ec;
+    const auto bytes = fs::file_size(path, ec);
+    const std::size_t most = ec ? std::size_t{1} << 32 : 1100 * static_cast<std::size_t>(bytes);
+    if ((expected != 0 && n != expected) || n * sizeof(T) > most)
+        throw ResultsError(path + ": " + name + " holds " + std::to_string(n) + " values" +
+                           (expected != 0 ? ", expected " + std::to_string(expected) : ""));
+    std::vector<T> v(n);
+    if (n > 0) h5::readAll(d, type, v.data());
+    return v;
+}
+
+} // namespace
+
 std::string ResultsReader::finalStateHash() const {
-    h5::Id prov = h5::openGroup(impl_->file, "provenance");
-    return h5::hasAttribute(prov, "final_state_hash")
-               ? h5::readStringAttribute(prov, "final_state_hash")
-               : std::string();
+    return guarded([&] {
+        h5::Id prov = h5::openGroup(impl_->file, "provenance");
+        return h5::hasAttribute(prov, "final_state_hash")
+                   ? h5::readStringAttribute(prov, "final_state_hash")
+                   : std::string();
+    });
 }
 
 void ResultsReader::refresh() {
@@ -213,25 +249,29 @@ void ResultsReader::refresh() {
 }
 
 std::size_t ResultsReader::frames() const {
-    std::size_t n = static_cast<std::size_t>(h5::rowCount(impl_->time));
-    n = std::min<std::size_t>(n, static_cast<std::size_t>(h5::rowCount(impl_->step)));
-    for (const auto& v : impl_->values)
-        n = std::min<std::size_t>(n, static_cast<std::size_t>(h5::rowCount(v)));
-    return n;
+    return guarded([&] {
+        std::size_t n = static_cast<std::size_t>(h5::rowCount(impl_->time));
+        n = std::min<std::size_t>(n, static_cast<std::size_t>(h5::rowCount(impl_->step)));
+        for (const auto& v : impl_->values)
+            n = std::min<std::size_t>(n, static_cast<std::size_t>(h5::rowCount(v)));
+        return n;
+    });
 }
 
 std::vector<double> ResultsReader::frameTimes() const {
-    std::vector<double> t(static_cast<std::size_t>(h5::rowCount(impl_->time)));
-    if (!t.empty()) h5::readAll(impl_->time, H5T_NATIVE_DOUBLE, t.data());
-    t.resize(frames());
-    return t;
+    return guarded([&] {
+        auto t = readWhole<double>(path_, impl_->time, H5T_NATIVE_DOUBLE, "position/time");
+        t.resize(std::min(t.size(), frames()));
+        return t;
+    });
 }
 
 std::vector<std::int64_t> ResultsReader::frameSteps() const {
-    std::vector<std::int64_t> s(static_cast<std::size_t>(h5::rowCount(impl_->step)));
-    if (!s.empty()) h5::readAll(impl_->step, H5T_NATIVE_INT64, s.data());
-    s.resize(frames());
-    return s;
+    return guarded([&] {
+        auto s = readWhole<std::int64_t>(path_, impl_->step, H5T_NATIVE_INT64, "position/step");
+        s.resize(std::min(s.size(), frames()));
+        return s;
+    });
 }
 
 const ResultsReader::FieldInfo* ResultsReader::field(const std::string& name) const {
@@ -246,9 +286,11 @@ std::vector<float> ResultsReader::read(const std::string& name, std::size_t fram
         if (frame >= frames())
             throw ResultsError(path_ + ": frame " + std::to_string(frame) + " of " +
                                std::to_string(frames()));
-        std::vector<float> out(automata_ * static_cast<std::size_t>(fields_[k].components));
-        h5::readRow(impl_->values[k], H5T_NATIVE_FLOAT, frame, out.data());
-        return out;
+        return guarded([&] {
+            std::vector<float> out(automata_ * static_cast<std::size_t>(fields_[k].components));
+            h5::readRow(impl_->values[k], H5T_NATIVE_FLOAT, frame, out.data());
+            return out;
+        });
     }
     std::string names;
     for (const auto& f : fields_) names += (names.empty() ? "" : ", ") + f.name;
@@ -256,70 +298,80 @@ std::vector<float> ResultsReader::read(const std::string& name, std::size_t fram
 }
 
 std::vector<std::int32_t> ResultsReader::body() const {
-    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/body");
-    std::vector<std::int32_t> b(automata_);
-    h5::readAll(d, H5T_NATIVE_INT32, b.data());
-    return b;
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/body");
+        return readWhole<std::int32_t>(path_, d, H5T_NATIVE_INT32, "body", automata_);
+    });
 }
 
 std::vector<std::string> ResultsReader::bodyNames() const {
-    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/body");
-    return h5::readStringsAttribute(d, "names");
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/body");
+        return h5::readStringsAttribute(d, "names");
+    });
 }
 
 std::vector<std::int32_t> ResultsReader::material() const {
-    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
-    std::vector<std::int32_t> m(automata_);
-    h5::readAll(d, H5T_NATIVE_INT32, m.data());
-    return m;
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
+        return readWhole<std::int32_t>(path_, d, H5T_NATIVE_INT32, "material", automata_);
+    });
 }
 
 std::vector<std::string> ResultsReader::materialNames() const {
-    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
-    return h5::readStringsAttribute(d, "names");
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/material");
+        return h5::readStringsAttribute(d, "names");
+    });
 }
 
 std::vector<double> ResultsReader::radius() const {
-    h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/radius");
-    std::vector<double> r(automata_);
-    h5::readAll(d, H5T_NATIVE_DOUBLE, r.data());
-    return r;
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, std::string(kParticles) + "/radius");
+        return readWhole<double>(path_, d, H5T_NATIVE_DOUBLE, "radius", automata_);
+    });
 }
 
 std::vector<std::string> ResultsReader::historyColumns() const {
-    h5::Id g = h5::openGroup(impl_->file, "observables");
-    return h5::readStringsAttribute(g, "columns");
+    return guarded([&] {
+        h5::Id g = h5::openGroup(impl_->file, "observables");
+        return h5::readStringsAttribute(g, "columns");
+    });
 }
 
 std::vector<double> ResultsReader::history(const std::string& column) const {
     const std::string p = "observables/" + column;
-    if (!h5::exists(impl_->file, p)) throw ResultsError(path_ + ": no history column " + column);
-    h5::Id d = h5::openDataset(impl_->file, p);
-    H5Drefresh(d);
-    std::vector<double> v(static_cast<std::size_t>(h5::rowCount(d)));
-    if (!v.empty()) h5::readAll(d, H5T_NATIVE_DOUBLE, v.data());
-    return v;
+    return guarded([&] {
+        if (!h5::exists(impl_->file, p))
+            throw ResultsError(path_ + ": no history column " + column);
+        h5::Id d = h5::openDataset(impl_->file, p);
+        H5Drefresh(d);
+        return readWhole<double>(path_, d, H5T_NATIVE_DOUBLE, p);
+    });
 }
 
 std::vector<std::int32_t> ResultsReader::pairs() const {
-    h5::Id d = h5::openDataset(impl_->file, "connectivity/lattice_pairs");
-    std::vector<std::int32_t> v(static_cast<std::size_t>(h5::rowCount(d)));
-    if (!v.empty()) h5::readAll(d, H5T_NATIVE_INT32, v.data());
-    return v;
+    return guarded([&] {
+        h5::Id d = h5::openDataset(impl_->file, "connectivity/lattice_pairs");
+        return readWhole<std::int32_t>(path_, d, H5T_NATIVE_INT32, "connectivity/lattice_pairs");
+    });
 }
 
 std::vector<std::int64_t> ResultsReader::brokenStep() const {
     std::vector<std::int64_t> out(pairs().size() / 2, -1);
-    h5::Id p = h5::openDataset(impl_->file, "connectivity/broken/pair");
-    h5::Id s = h5::openDataset(impl_->file, "connectivity/broken/step");
-    const auto n = static_cast<std::size_t>(std::min(h5::rowCount(p), h5::rowCount(s)));
-    std::vector<std::int32_t> pair(static_cast<std::size_t>(h5::rowCount(p)));
-    std::vector<std::int64_t> step(static_cast<std::size_t>(h5::rowCount(s)));
-    if (!pair.empty()) h5::readAll(p, H5T_NATIVE_INT32, pair.data());
-    if (!step.empty()) h5::readAll(s, H5T_NATIVE_INT64, step.data());
-    for (std::size_t k = 0; k < n; ++k)
-        if (pair[k] >= 0 && static_cast<std::size_t>(pair[k]) < out.size()) out[pair[k]] = step[k];
-    return out;
+    return guarded([&] {
+        h5::Id p = h5::openDataset(impl_->file, "connectivity/broken/pair");
+        h5::Id s = h5::openDataset(impl_->file, "connectivity/broken/step");
+        const auto pair =
+            readWhole<std::int32_t>(path_, p, H5T_NATIVE_INT32, "connectivity/broken/pair");
+        const auto step =
+            readWhole<std::int64_t>(path_, s, H5T_NATIVE_INT64, "connectivity/broken/step");
+        const std::size_t n = std::min(pair.size(), step.size());
+        for (std::size_t k = 0; k < n; ++k)
+            if (pair[k] >= 0 && static_cast<std::size_t>(pair[k]) < out.size())
+                out[static_cast<std::size_t>(pair[k])] = step[k];
+        return out;
+    });
 }
 
 } // namespace mca::results

@@ -56,6 +56,7 @@ Result run(const QString& program, const QStringList& args, int timeoutMs = 2400
     env.insert("OMPI_ALLOW_RUN_AS_ROOT", "1"); // CI runs as root
     env.insert("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
     env.insert("OMPI_MCA_rmaps_base_oversubscribe", "1");
+    env.insert("OMPI_MCA_btl_vader_single_copy_mechanism", "none"); // containers: no CMA
     p.setProcessEnvironment(env);
     p.start();
     Result r;

@@ -25,6 +25,7 @@
 #include "SceneHandles.hpp"
 #include "ScenePanel.hpp"
 #include "SequenceExport.hpp"
+#include "StudyPanel.hpp"
 #include "ViewPanel.hpp"
 #include "VtkView.hpp"
 
@@ -54,6 +55,13 @@
 #include <QStandardPaths>
 #include <QTextBrowser>
 #include <QtTest>
+#include <QChartView>
+#include <QDoubleSpinBox>
+#include <QSpinBox>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QScatterSeries>
+#include <QTableWidget>
 
 #include <cmath>
 #include <memory>
@@ -150,6 +158,7 @@ private slots:
     void colourRangeModes();
     void formKeepsItsChoicesNameAndWarnings();
     void rulerAndLineProfile();
+    void studyPanelRunsATwoRunStudy();
 
 private:
     QLineEdit* edit(const QString& name) const {
@@ -1794,6 +1803,75 @@ int main(int argc, char** argv) {
     QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings.path());
     tst_Gui test;
     return QTest::qExec(&test, argc, argv);
+}
+
+// The Study panel (issue 14): a 2-run study (two plate thicknesses, one seed) of a coarse scene,
+// defined through its widgets and run in the background by `mca study`: both rows arrive, their
+// values are the runs' summary.json (read here by QJsonDocument), the chart shows both runs, and
+// the progress says 2 of 2 done.
+void tst_Gui::studyPanelRunsATwoRunStudy() {
+    SceneDesc scene = loadScene(MCA_SOURCE_DIR "/resources/scenes/penetration.json",
+                                {"solver.automaton_size=2.5e-3", "solver.end_time=1.2e-5"});
+    const QString file = dir_.filePath("study-scene.json");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(sceneToJson(scene)));
+    f.close();
+    QVERIFY(window_->openScene(file));
+    auto* panel = window_->findChild<StudyPanel*>();
+    QVERIFY(panel);
+    panel->setProgram(MCA_CLI_PATH);
+    auto* field = panel->findChild<QComboBox*>("studyField");
+    QVERIFY(field && field->findText("penetration.plates.0.thickness") >= 0);
+    field->setCurrentText("penetration.plates.0.thickness");
+    panel->findChild<QDoubleSpinBox*>("studyFrom")->setValue(0.02);
+    panel->findChild<QDoubleSpinBox*>("studyTo")->setValue(0.03);
+    panel->findChild<QSpinBox*>("studyCount")->setValue(2);
+    auto* seeds = panel->findChild<QLineEdit*>("studySeeds");
+    seeds->clear();
+    QTest::keyClicks(seeds, "1");
+    panel->findChild<QSpinBox*>("studyJobs")->setValue(2);
+    const QString out = dir_.filePath("study-out");
+    panel->findChild<QLineEdit*>("studyOut")->setText(out);
+    QSignalSpy finished(panel, &StudyPanel::finished);
+    QTest::mouseClick(panel->findChild<QPushButton*>("studyRun"), Qt::LeftButton);
+    QVERIFY(panel->isRunning());
+    QVERIFY(waitFor([&] { return finished.count() == 1; }, 180000));
+    QCOMPARE(finished.at(0).at(0).toInt(), 0);
+    auto* table = panel->findChild<QTableWidget*>("studyTable");
+    QCOMPARE(table->rowCount(), 2);
+    int col = -1;
+    for (int c = 0; c < table->columnCount(); ++c)
+        if (table->horizontalHeaderItem(c)->text() == "velocity_drop_ratio") col = c;
+    QVERIFY(col >= 0);
+    QSet<QString> thicknesses;
+    QList<QPointF> expected;
+    for (int r = 0; r < 2; ++r) {
+        thicknesses << table->item(r, 0)->text();
+        QCOMPARE(table->item(r, 2)->text(), QString("completed"));
+        const QString dir = out + "/" + panel->rows()[r].value("dir");
+        QFile sf(dir + "/summary.json");
+        QVERIFY(sf.open(QIODevice::ReadOnly));
+        const QJsonObject s = QJsonDocument::fromJson(sf.readAll()).object();
+        const double dU = s["velocity_drop_ratio"].toDouble();
+        QVERIFY(std::abs(table->item(r, col)->text().toDouble() - dU) <= 1e-4 * std::abs(dU));
+        expected << QPointF(table->item(r, 0)->text().toDouble(), dU);
+    }
+    QCOMPARE(thicknesses, QSet<QString>({"0.02", "0.03"}));
+    auto* view = panel->findChild<QChartView*>("studyChart");
+    QScatterSeries* runs = nullptr;
+    for (QAbstractSeries* a : view->chart()->series())
+        if (auto* sc = qobject_cast<QScatterSeries*>(a)) runs = sc;
+    QVERIFY(runs);
+    QCOMPARE(runs->count(), 2);
+    for (const QPointF& p : runs->points()) {
+        bool found = false;
+        for (const QPointF& e : expected)
+            found |= std::abs(p.x() - e.x()) < 1e-9 && std::abs(p.y() - e.y()) <= 1e-12 * std::abs(e.y());
+        QVERIFY2(found, qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
+    }
+    QVERIFY2(panel->findChild<QLabel*>("studyProgress")->text().contains("2 of 2 runs done"),
+             qPrintable(panel->findChild<QLabel*>("studyProgress")->text()));
 }
 
 #include "tst_Gui.moc"

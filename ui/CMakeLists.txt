@@ -36,6 +36,7 @@ add_library(mca_ui STATIC
   HelpMenu.cpp
   MeasureTool.cpp
   MeasurePanel.cpp
+  StudyPanel.cpp
   ScenePreview.cpp
   CsvExport.cpp
   MainWindow.cpp

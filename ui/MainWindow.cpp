@@ -9,6 +9,7 @@
 #include "MaterialEditor.hpp"
 #include "MeasurePanel.hpp"
 #include "ReplayWindow.hpp"
+#include "StudyPanel.hpp"
 #include "ResultsPanel.hpp"
 #include "RunController.hpp"
 #include "RunPanel.hpp"
@@ -254,6 +255,17 @@ void MainWindow::buildDocks() {
     measureDock->setObjectName("measureDock");
     measureDock->setWidget(measure_);
     tabifyDockWidget(resultsDock, measureDock);
+    auto* studyDock = new QDockWidget(tr("Study"), this);
+    studyDock->setObjectName("studyDock");
+    auto* study = new StudyPanel(doc_, this);
+    auto* studyScroll = new QScrollArea(this); // its form never makes the bottom docks taller
+    studyScroll->setWidget(study);
+    studyScroll->setWidgetResizable(true);
+    studyDock->setWidget(studyScroll);
+    tabifyDockWidget(resultsDock, studyDock);
+    connect(study, &StudyPanel::openRunRequested, this, [this](const QString& dir) {
+        openReplay(this, dir);
+    });
     resultsDock->raise();
 }
 

@@ -264,7 +264,10 @@ void MainWindow::buildDocks() {
     studyDock->setWidget(studyScroll);
     tabifyDockWidget(resultsDock, studyDock);
     connect(study, &StudyPanel::openRunRequested, this, [this](const QString& dir) {
-        openReplay(this, dir);
+        auto* w = new ReplayWindow(this); // ReplayWindow.hpp, as File > Open results... does
+        w->setAttribute(Qt::WA_DeleteOnClose, true);
+        if (w->open(dir)) w->show();
+        else delete w;
     });
     resultsDock->raise();
 }

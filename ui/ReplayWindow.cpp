@@ -299,10 +299,6 @@ ReplayWindow* openReplay(QWidget* parent) {
     const QString dir = QFileDialog::getExistingDirectory(
         parent, QObject::tr("Open results: a run directory (holding results.h5)"));
     if (dir.isEmpty()) return nullptr;
-    return openReplay(parent, dir);
-}
-
-ReplayWindow* openReplay(QWidget* parent, const QString& dir) {
     auto* w = new ReplayWindow(parent);
     w->setAttribute(Qt::WA_DeleteOnClose, true);
     if (!w->open(dir)) {

@@ -90,7 +90,5 @@ private:
 // File > Open results...: asks for a run directory and opens it in a new ReplayWindow (deleted
 // when closed); null when cancelled or refused (with a dialog saying why).
 ReplayWindow* openReplay(QWidget* parent);
-// The same for a known run directory (the Study panel's runs), without asking.
-ReplayWindow* openReplay(QWidget* parent, const QString& dir);
 
 } // namespace mca::ui

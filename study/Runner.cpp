@@ -369,10 +369,9 @@ private:
         const int steps = static_cast<int>(std::ceil(std::log2((se.high - se.low) / se.tolerance)));
         expected_ = spec_.seeds.size() * static_cast<std::size_t>(2 + std::max(0, steps));
         say("study " + spec_.name + ": ballistic limit, bisection on " + se.field + " from " +
-            num(se.low) + " to " + num(se.high) + " to within " +
-            num(se.tolerance) + ", " + std::to_string(spec_.seeds.size()) +
-            " replicas per velocity (about " + std::to_string(expected_) + " runs), " +
-            ex_.where() + ", files in " + o_.outDir);
+            num(se.low) + " to " + num(se.high) + " to within " + num(se.tolerance) + ", " +
+            std::to_string(spec_.seeds.size()) + " replicas per velocity (about " +
+            std::to_string(expected_) + " runs), " + ex_.where() + ", files in " + o_.outDir);
         const auto ends = evaluate({se.low, se.high});
         for (std::size_t k = 0; k < 2; ++k)
             if (std::isnan(ends[k])) {
@@ -383,9 +382,9 @@ private:
             }
         if (ends[0] >= 0.5 || ends[1] < 0.5) {
             writeTable();
-            throw StudyError(spec_.file + ": search: no bracketing: at low = " +
-                             num(se.low) + " " + shareText(ends[0]) +
-                             ", at high = " + num(se.high) + " " + shareText(ends[1]) +
+            throw StudyError(spec_.file + ": search: no bracketing: at low = " + num(se.low) + " " +
+                             shareText(ends[0]) + ", at high = " + num(se.high) + " " +
+                             shareText(ends[1]) +
                              "; the ballistic limit needs low stopped and high perforated (" +
                              (ends[0] >= 0.5 ? "lower search.low" : "raise search.high") +
                              "); the end runs are in study.csv");
@@ -410,10 +409,16 @@ private:
         const auto points = pointStats(spec_, runs_, results_);
         writeSummaryCsv((fs::path(o_.outDir) / "study-summary.csv").string(), spec_, points);
         // Lambert-Jonas through every completed run; stopped runs as V_r = 0.
+        // A run counted as stopped whose rod still moves at the end time (faster than 5 % of its
+        // impact velocity) had not decided yet: said, not reclassified (docs/studies.md).
         std::vector<double> v, vr;
+        nlohmann::json moving = nlohmann::json::array();
         for (std::size_t k = 0; k < runs_.size(); ++k) {
             if (results_[k].status != RunResult::Status::Completed) continue;
             const auto& s = results_[k].summary;
+            const double vk = runs_[k].values.front().second.get<double>();
+            if (!s.value("perforated", false) && s.value("residual_velocity", 0.0) > 0.05 * vk)
+                moving.push_back(runs_[k].dir);
             v.push_back(runs_[k].values.front().second.get<double>());
             vr.push_back(s.value("perforated", false)
                              ? std::max(0.0, s.value("residual_velocity", 0.0))
@@ -427,6 +432,7 @@ private:
         out["v50_half_width"] = 0.5 * (hi - lo);
         out["replicas"] = spec_.seeds.size();
         out["runs"] = runs_.size();
+        out["stopped_but_moving"] = moving;
         out["lambert_jonas"] = {{"ok", fit.ok},
                                 {"v_bl", fit.vbl},
                                 {"v_bl_se", fit.vblSe},
@@ -449,6 +455,11 @@ private:
                       fit.aSe, fit.p, fit.pSe, fit.rms,
                       fit.ok ? "" : " (NOT fitted: too few perforated and stopped runs)");
         say(buf);
+        if (!moving.empty())
+            say("warning: " + std::to_string(moving.size()) +
+                " runs counted as stopped still move faster than 5 % of their impact velocity at "
+                "the end time (ballistic-limit.json: stopped_but_moving): they had not decided; "
+                "with a longer solver.end_time the limit may come out lower");
         Chart c;
         c.title = spec_.name + ": residual velocity against impact velocity";
         c.xLabel = "impact velocity (m/s)";

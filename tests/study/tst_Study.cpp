@@ -23,6 +23,7 @@
 #include <QJsonObject>
 #include <QMap>
 #include <QProcess>
+#include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QThread>
@@ -372,6 +373,15 @@ private slots:
                 qPrintable(
                     QString("V = %1: mean V_r %2 +- %3, fit %4").arg(v).arg(m).arg(se).arg(model)));
         }
+        // Stopped runs whose rod still moves at the end (> 5 % of V) are listed, from study.csv.
+        QSet<QString> moving;
+        for (const auto& row : rows)
+            if (row["perforated"] == "0" && row["residual_velocity"].toDouble() >
+                                                0.05 * row["penetration.rod.velocity"].toDouble())
+                moving << row["dir"];
+        QSet<QString> listed;
+        for (const auto& d : b["stopped_but_moving"].toArray()) listed << d.toString();
+        QCOMPARE(listed, moving);
         QImage img(out + "/ballistic-limit.png");
         QVERIFY(!img.isNull());
     }

@@ -27,6 +27,7 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 
@@ -43,8 +44,21 @@ bool hasFlag(int argc, char** argv, const char* flag) {
 int main(int argc, char** argv) {
     mca::ui::prepareGraphics(); // before any Q*Application
     const bool offscreen = hasFlag(argc, argv, "--offscreen");
-    // The batch mode needs no window system connection of Qt's (VTK opens its own X display).
-    std::unique_ptr<QCoreApplication> app = offscreen
+    // The batch mode needs no window system connection of Qt's (VTK opens its own X display), nor
+    // do --version and --help (which answer without a display, e.g. on a server or in a package
+    // check, where QApplication would abort in Qt's platform plugin).
+    const bool noWindow = offscreen || hasFlag(argc, argv, "--version") ||
+                          hasFlag(argc, argv, "-v") || hasFlag(argc, argv, "--help") ||
+                          hasFlag(argc, argv, "-h") || hasFlag(argc, argv, "--help-all") ||
+                          hasFlag(argc, argv, "-?");
+    if (!noWindow && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY") &&
+        !std::getenv("QT_QPA_PLATFORM")) {
+        std::fprintf(stderr, "mca-studio: no display to open the window on (DISPLAY is not set); "
+                             "--offscreen SCENE --export-image FILE runs without one, and "
+                             "xvfb-run mca-studio gives it a virtual one\n");
+        return 1;
+    }
+    std::unique_ptr<QCoreApplication> app = noWindow
                                                 ? std::make_unique<QCoreApplication>(argc, argv)
                                                 : std::make_unique<QApplication>(argc, argv);
     QCoreApplication::setOrganizationName("MCA Studio");

@@ -17,6 +17,9 @@ function(mca_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(MCA_TEST_TIMEOUT_FACTOR) # the asan preset: the same tests, several times slower
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${MCA_TEST_TIMEOUT_FACTOR}")
+  endif()
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()

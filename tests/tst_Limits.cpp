@@ -227,6 +227,15 @@ private slots:
             << QStringList{"chain.automata=200000", "solver.end_time=1e-7"};
     }
     void estimateBoundsThePeak() {
+#if defined(__SANITIZE_ADDRESS__)
+        QSKIP("AddressSanitizer's shadow memory and redzones are in the peak; the estimate is of "
+              "a release build");
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+        QSKIP("AddressSanitizer's shadow memory and redzones are in the peak; the estimate is of "
+              "a release build");
+#endif
+#endif
         QFETCH(QString, scene);
         QFETCH(QStringList, sets);
         QStringList setArgs;

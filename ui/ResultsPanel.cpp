@@ -80,6 +80,19 @@ QList<RowSpec> rowsFor(SceneType type) {
             {"plastic_automata", "Plastic automata", "", 1.0, nullptr, Live::None},
         };
         break;
+    case SceneType::PlateImpact:
+        rows = {
+            {"free_surface_velocity_peak", "Free-surface velocity (peak)", "m/s", 1.0,
+             "free_surface_velocity_m_s", Live::Max},
+            {"hel", "HEL (from the precursor)", "GPa", 1e-9, nullptr, Live::None},
+            {"pullback_velocity", "Pull-back velocity", "m/s", 1.0, nullptr, Live::None},
+            {"spall_strength", "Spall strength (pull-back)", "GPa", 1e-9, nullptr, Live::None},
+            {"declared_spall_strength", "Spall strength (declared)", "GPa", 1e-9, nullptr,
+             Live::None},
+            {"spall_plane_depth", "Spall plane depth", "mm", 1e3, nullptr, Live::None},
+            {"broken_pairs", "Broken pairs", "", 1.0, "broken_pairs", Live::Last},
+        };
+        break;
     default:
         break;
     }

@@ -149,7 +149,37 @@ QList<SceneTypeUi> makeTypes() {
          {"Rod length", "Penetration depth"}},
         energies,
     };
-    return {chain, compression, penetration};
+    SceneTypeUi plateImpact;
+    plateImpact.type = "plate_impact";
+    plateImpact.title = "2D plate impact (spall)";
+    plateImpact.defaultScene = "plate-impact.json";
+    plateImpact.fields = {
+        {"plate_impact.velocity", "Impact velocity", K::Number, "m/s", 1.0, {}},
+        {"plate_impact.flyer.thickness", "Flyer thickness", K::Number, "mm", 1e3, {}},
+        {"plate_impact.flyer.material", "Flyer material", K::Material, "", 1.0, {}},
+        {"plate_impact.target.thickness", "Target thickness", K::Number, "mm", 1e3, {}},
+        {"plate_impact.target.material", "Target material", K::Material, "", 1.0, {}},
+        {"plate_impact.width", "Strip width", K::Number, "mm", 1e3, {}},
+        size,
+        endTime,
+        response,
+        {"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}},
+        {"solver.fracture", "Fracture", K::Boolean, "", 1.0, {}},
+        name,
+        description,
+    };
+    plateImpact.plots = {
+        {"Free-surface velocity",
+         "time_s",
+         {"free_surface_velocity_m_s"},
+         "Time (\u00b5s)",
+         "Velocity (m/s)",
+         1e6,
+         1.0,
+         {"Target's free surface"}},
+        energies,
+    };
+    return {chain, compression, penetration, plateImpact};
 }
 
 // The help texts and the choices a row leaves empty come from the core's schema tables

@@ -24,6 +24,7 @@
 #include "mca/Run.hpp"
 #include "mca/SceneBuilder.hpp"
 #include "mca/SceneIO.hpp"
+#include "mca/ThreadWait.hpp"
 
 #include "Results.hpp"
 
@@ -318,6 +319,7 @@ int cmdValidate(const std::string& scenePath, const std::vector<std::string>& ov
 } // namespace
 
 int main(int argc, char** argv) {
+    mca::boundThreadSpinning(argv); // before anything else: it may execute the program again
     CLI::App app{"mca: Movable Cellular Automaton solver for high-rate loading (MCA Studio)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "mca 0.1.0");

@@ -20,6 +20,8 @@
 #include "RunController.hpp"
 #include "ViewPanel.hpp"
 
+#include "mca/ThreadWait.hpp"
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -42,6 +44,7 @@ bool hasFlag(int argc, char** argv, const char* flag) {
 } // namespace
 
 int main(int argc, char** argv) {
+    mca::boundThreadSpinning(argv); // before anything else: it may execute the program again
     mca::ui::prepareGraphics(); // before any Q*Application
     const bool offscreen = hasFlag(argc, argv, "--offscreen");
     // The batch mode needs no window system connection of Qt's (VTK opens its own X display), nor

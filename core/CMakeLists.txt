@@ -17,6 +17,7 @@ add_library(mca_core
   src/PenetrationProbe.cpp
   src/TateEstimate.cpp
   src/Run.cpp
+  src/ThreadWait.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedResources.cpp
 )
 target_include_directories(mca_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -21,7 +21,7 @@ function(mca_add_test name)
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${MCA_TEST_TIMEOUT_FACTOR}")
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
-                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+                       ENVIRONMENT "GOMP_SPINCOUNT=10000;QT_QPA_PLATFORM=offscreen")
 endfunction()
 
 mca_add_test(tst_SceneIO LABEL core)
@@ -66,7 +66,7 @@ if(MCA_BUILD_GUI)
   # RUN_SERIAL: it measures the event loop's latency while its solver runs; sharing the two cores
   # with other tests would measure them instead.
   set_tests_properties(tst_Gui PROPERTIES LABELS ui TIMEOUT 240 RUN_SERIAL TRUE
-                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
+                       ENVIRONMENT "GOMP_SPINCOUNT=10000;QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 
   # tst_Soak: the window under abuse (issue 20; docs/robustness.md "GUI soak"), headless like
   # tst_Gui, whose helpers it shares (GuiDriver.hpp).
@@ -77,7 +77,7 @@ if(MCA_BUILD_GUI)
   add_test(NAME tst_Soak
            COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Soak>)
   set_tests_properties(tst_Soak PROPERTIES LABELS ui TIMEOUT 240
-                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
+                       ENVIRONMENT "GOMP_SPINCOUNT=10000;QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 
   # tst_Replay: the replay of results.h5 (ReplayWindow), headless like tst_Gui.
   add_executable(tst_Replay tst_Replay.cpp)
@@ -90,5 +90,5 @@ if(MCA_BUILD_GUI)
   add_test(NAME tst_Replay
            COMMAND ${MCA_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:tst_Replay>)
   set_tests_properties(tst_Replay PROPERTIES LABELS ui TIMEOUT 240
-                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
+                       ENVIRONMENT "GOMP_SPINCOUNT=10000;QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
 endif()

@@ -6,10 +6,14 @@
 // (validate and run, no crash, no summary left behind); the files of a run and what they hold
 // (summary measures and cost, history.csv and profiles.csv shapes, no *.partial left); --set;
 // refusing to overwrite earlier results without --overwrite; exit code 3 and valid files after an
-// instability; plain progress lines when stderr is not a terminal; --profile-times and --threads;
+// instability; plain progress lines when stderr is not a terminal; --profile-times and --threads; the
+// threads' bounded spinning (GOMP_SPINCOUNT unless the user set one);
 // and `mca bench` (work-precision, stream, the throughput scaling table, sensitivity). Outputs go
 // to QTemporaryDir; the files are read with Qt, not with the code under test.
 #include "Sanitized.hpp"
+
+#include "mca/ThreadWait.hpp"
+
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -53,9 +57,11 @@ struct Result {
     }
 };
 
-Result runMca(const QStringList& args, int timeoutMs = 180000) {
+Result runMca(const QStringList& args, int timeoutMs = 180000,
+              const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
     QProcess p;
     p.setProgram(kCli);
+    p.setProcessEnvironment(env);
     p.setArguments(args);
     p.setWorkingDirectory(kSourceDir);
     p.start();
@@ -172,6 +178,7 @@ private slots:
     void instability();
     void plainProgress();
     void profileTimesAndThreads();
+    void threadWait();
     void bench();
     void benchStream();
     void benchScaling();
@@ -402,6 +409,35 @@ void tst_Cli::profileTimesAndThreads() {
     QVERIFY2(t.exited(2), qPrintable(t.describe()));
     QVERIFY2(t.err.contains("--threads"), qPrintable(t.err));
     QVERIFY(!QFileInfo::exists(threadsDir + "/summary.json"));
+}
+
+// mca bounds the OpenMP threads' spinning at barriers (mca/ThreadWait.hpp) by executing itself
+// again with GOMP_SPINCOUNT set, unless the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT; the run's
+// summary.json says what its threads did (read by the solver from its own environment).
+void tst_Cli::threadWait() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    QProcessEnvironment bare = QProcessEnvironment::systemEnvironment();
+    bare.remove("GOMP_SPINCOUNT");
+    bare.remove("OMP_WAIT_POLICY");
+    QProcessEnvironment user = bare;
+    user.insert("OMP_WAIT_POLICY", "passive");
+    const struct {
+        const char* name;
+        QProcessEnvironment env;
+        QString expected;
+    } cases[] = {{"bare", bare, QStringLiteral("GOMP_SPINCOUNT=") + mca::kDefaultSpinCount},
+                 {"user", user, QStringLiteral("OMP_WAIT_POLICY=passive")}};
+    for (const auto& c : cases) {
+        const QString dir = tmp.filePath(c.name);
+        const Result r = runMca({"run", kLinear, "--out", dir, "--threads", "2"}, 180000, c.env);
+        QVERIFY2(r.exited(0), qPrintable(r.describe()));
+        QString error;
+        const QJsonObject s = readJsonObject(dir + "/summary.json", &error);
+        QVERIFY2(error.isEmpty(), qPrintable(error));
+        QCOMPARE(s.value("thread_wait").toString(), c.expected);
+        QCOMPARE(s.value("threads").toInt(), 2);
+    }
 }
 
 void tst_Cli::bench() {

@@ -8,6 +8,7 @@
 #include "mca/Simulation.hpp"
 #include "mca/Snapshot.hpp"
 #include "mca/StateArchive.hpp"
+#include "mca/ThreadWait.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <omp.h>
 #include <unistd.h>
 
 namespace mca {
@@ -275,6 +277,8 @@ void summarizeRun(RunReport& report, const SceneDesc& scene, const Simulation& s
     s["automata"] = sim.automata.size();
     s["pairs"] = sim.pairs.size();
     s["wall_seconds"] = times.wallSeconds;
+    s["threads"] = omp_get_max_threads(); // the solver's, for this run
+    s["thread_wait"] = threadWaitSetting(); // what they do at a barrier (mca/ThreadWait.hpp)
     const auto automata = static_cast<double>(sim.automata.size());
     s["automaton_steps_per_second"] =
         times.loopSeconds > 0 ? automata * static_cast<double>(steps) / times.loopSeconds : 0.0;

@@ -6,10 +6,10 @@
 // (validate and run, no crash, no summary left behind); the files of a run and what they hold
 // (summary measures and cost, history.csv and profiles.csv shapes, no *.partial left); --set;
 // refusing to overwrite earlier results without --overwrite; exit code 3 and valid files after an
-// instability; plain progress lines when stderr is not a terminal; --profile-times and --threads; the
-// threads' bounded spinning (GOMP_SPINCOUNT unless the user set one);
-// and `mca bench` (work-precision, stream, the throughput scaling table, sensitivity). Outputs go
-// to QTemporaryDir; the files are read with Qt, not with the code under test.
+// instability; plain progress lines when stderr is not a terminal; --profile-times and --threads;
+// the threads' bounded spinning (GOMP_SPINCOUNT unless the user set one); and `mca bench`
+// (work-precision, stream, the throughput scaling table, sensitivity). Outputs go to
+// QTemporaryDir; the files are read with Qt, not with the code under test.
 #include "Sanitized.hpp"
 
 #include "mca/ThreadWait.hpp"

@@ -4,10 +4,12 @@
 //   threads, 1 by default): the elastic precursor's speed from its arrival at the target's free
 //   face, against c_L = sqrt((K + 4G/3)/rho0); the HEL of the summary against its closed form; the
 //   spall strength of the summary (the pull-back's acoustic estimate) against none;
-// - the penetration at 25 mm (table1's study with --scene and --set, one `mca run` per run, --jobs
-//   at a time): dU/U0 and dl/l0, the mean over --seeds seeds (1 with --quick);
+// - the penetration at 25 and 40 mm (table1's study with --scene and --set, one `mca run` per run,
+//   --jobs at a time; 25 mm only with --quick): dU/U0 and dl/l0, the mean over --seeds seeds (1
+//   with --quick);
 // each also against the finest size of its case. The plate impact at 0.5-0.05 mm (0.5-0.15 with
-// --quick); the penetration at 1, 0.5 and 0.35 mm (1 and 0.5 mm, 5 us, with --quick). Prints the
+// --quick); the penetration at 1, 0.5, 0.35 and 0.25 mm, the grid of
+// resources/studies/convergence.json (1 and 0.5 mm, 5 us, with --quick). Prints the
 // table and writes it as <out>/work-precision-2d.csv (--cases: a subset of chain, plate-impact,
 // penetration) (default out/bench-work-precision), each run's
 // files below <out>. scripts/plot-work-precision.py draws it (docs/images/work-precision.png).
@@ -129,45 +131,56 @@ std::vector<Row> penetrationRows(const Options& o, const std::string& outDir) {
         for (const char* s : {"solver.end_time=5e-6", "output.frame_interval=5e-6"})
             spec.sets.emplace_back(s);
     }
-    spec.sets.emplace_back("penetration.plates.0.thickness=0.025");
+    // The grid of resources/studies/convergence.json (the same run directories and scenes, so a
+    // convergence study's finished runs can be kept: copy them into <out>/penetration).
     std::vector<nlohmann::json> sizes = {nlohmann::json(1e-3), nlohmann::json(0.5e-3)};
-    if (!o.quick) sizes.emplace_back(0.35e-3);
-    spec.vary = {study::Varied{"solver.automaton_size", sizes}};
+    std::vector<nlohmann::json> plates = {nlohmann::json(0.025)};
+    if (!o.quick) {
+        sizes.emplace_back(0.35e-3);
+        sizes.emplace_back(0.25e-3);
+        plates.emplace_back(0.04);
+    }
+    spec.vary = {study::Varied{"solver.automaton_size", sizes},
+                 study::Varied{"penetration.plates.0.thickness", plates}};
     const int seeds = static_cast<int>(spec.seeds.size());
-    std::printf("  penetration 25 mm: d 1, 0.5%s mm x %d seeds, %u at a time\n",
-                o.quick ? "" : ", 0.35", seeds, benchJobs(o));
+    std::printf("  penetration %s mm: d 1, 0.5%s mm x %d seeds, %u at a time\n",
+                o.quick ? "25" : "25 and 40", o.quick ? "" : ", 0.35, 0.25", seeds, benchJobs(o));
     std::fflush(stdout);
     const std::vector<PenetrationRun> runs =
-        runPenetrationStudy(std::move(spec), (fs::path(outDir) / "penetration-25mm").string(),
+        runPenetrationStudy(std::move(spec), (fs::path(outDir) / "penetration").string(),
                             benchJobs(o), o.threads, false, "penetration ");
     std::vector<Row> rows;
-    for (const auto& dj : sizes) {
-        const double d = dj.get<double>();
-        std::vector<double> dU, dl, wall, automata, steps;
-        for (const PenetrationRun& c : runs) {
-            if (c.automatonSize != d || !c.ok) continue;
-            dU.push_back(c.dU);
-            dl.push_back(c.dl);
-            wall.push_back(c.wall);
-            automata.push_back(c.automata);
-            steps.push_back(c.steps);
+    for (const auto& hj : plates) {
+        const double h = hj.get<double>();
+        for (const auto& dj : sizes) {
+            const double d = dj.get<double>();
+            std::vector<double> dU, dl, wall, automata, steps;
+            for (const PenetrationRun& c : runs) {
+                if (c.automatonSize != d || c.thickness != h || !c.ok) continue;
+                dU.push_back(c.dU);
+                dl.push_back(c.dl);
+                wall.push_back(c.wall);
+                automata.push_back(c.automata);
+                steps.push_back(c.steps);
+            }
+            Row base;
+            base.caseName =
+                "penetration-" + std::to_string(static_cast<int>(std::lround(h * 1e3))) + "mm";
+            base.d = d;
+            base.automata = statOf(automata).mean;
+            base.steps = statOf(steps).mean;
+            base.wall = statOf(wall).mean;
+            base.seeds = static_cast<int>(dU.size());
+            Row u = base, l = base;
+            u.measure = "velocity_drop_ratio";
+            u.value = statOf(dU).mean;
+            u.se = statOf(dU).se;
+            l.measure = "length_loss_ratio";
+            l.value = statOf(dl).mean;
+            l.se = statOf(dl).se;
+            rows.push_back(u);
+            rows.push_back(l);
         }
-        Row base;
-        base.caseName = "penetration-25mm";
-        base.d = d;
-        base.automata = statOf(automata).mean;
-        base.steps = statOf(steps).mean;
-        base.wall = statOf(wall).mean;
-        base.seeds = static_cast<int>(dU.size());
-        Row u = base, l = base;
-        u.measure = "velocity_drop_ratio";
-        u.value = statOf(dU).mean;
-        u.se = statOf(dU).se;
-        l.measure = "length_loss_ratio";
-        l.value = statOf(dl).mean;
-        l.se = statOf(dl).se;
-        rows.push_back(u);
-        rows.push_back(l);
     }
     return rows;
 }
@@ -183,7 +196,7 @@ int workPrecision2D(const Options& options) {
     if (!wanted("plate-impact") && !wanted("penetration")) return 0;
     fs::create_directories(o.outDir);
     std::printf("\nwork-precision, 2D: the plate impact (resources/scenes/plate-impact.json) and "
-                "the penetration at 25 mm (table1's scene), files in %s\n",
+                "the penetration at 25 and 40 mm (table1's scene), files in %s\n",
                 o.outDir.c_str());
     std::vector<Row> rows;
     if (wanted("plate-impact")) rows = plateImpactRows(o, o.outDir);

@@ -382,7 +382,7 @@ std::vector<std::pair<std::string, std::string>> flattenSummary(const nlohmann::
 
 bool isCostKey(const std::string& key) {
     return key == "wall_seconds" || key == "automaton_steps_per_second" ||
-           key.starts_with("stage_seconds.");
+           key.starts_with("stage_seconds.") || key == "threads" || key == "thread_wait";
 }
 
 void writeFileAtomically(const std::string& file, const std::string& text) {

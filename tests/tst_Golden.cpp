@@ -103,11 +103,11 @@ std::string stateHash(const Case& c, int threads) {
     return hex(sim->stateHash());
 }
 
-// The summary without what depends on the machine (wall time, speed, per-stage seconds), flattened
-// to dotted keys.
+// The summary without what depends on the machine (wall time, speed, per-stage seconds, the
+// threads and what they do at a barrier), flattened to dotted keys.
 void flatten(const json& j, const std::string& prefix, json& out) {
     static const std::set<std::string> machine = {"wall_seconds", "automaton_steps_per_second",
-                                                  "stage_seconds"};
+                                                  "stage_seconds", "threads", "thread_wait"};
     if (j.is_object()) {
         for (auto it = j.begin(); it != j.end(); ++it) {
             if (prefix.empty() && machine.count(it.key())) continue;

@@ -357,7 +357,7 @@ private slots:
         QCOMPARE(b.keys(), a.keys());
         for (const QString& key : a.keys())
             if (key != "wall_seconds" && key != "automaton_steps_per_second" &&
-                key != "stage_seconds")
+                key != "stage_seconds" && key != "threads" && key != "thread_wait")
                 QVERIFY2(a[key] == b[key], qPrintable("summary differs: " + key));
     }
 };

@@ -89,9 +89,11 @@ QJsonObject readJson(const QString& path) {
     return QJsonDocument::fromJson(readBytes(path)).object();
 }
 
-// What a resumed run may differ in: the cost of the run, measured in wall-clock time.
+// What a resumed run may differ in: the cost of the run, measured in wall-clock time, and the
+// threads it ran on (and what they did at a barrier).
 bool isCost(const QString& key) {
-    return key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds";
+    return key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds" ||
+           key == "threads" || key == "thread_wait";
 }
 
 } // namespace

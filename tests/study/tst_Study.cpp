@@ -6,7 +6,7 @@
 // with
 // --jobs 2 agrees with each run's summary.json and with a plain `mca run` of one of its runs, and
 // under `mpirun -np 2 ... --mpi` gives the same study.csv values (every column but the run's cost:
-// wall_seconds, automaton_steps_per_second, stage_seconds.*); killed after its first run, a rerun
+// wall_seconds, automaton_steps_per_second, stage_seconds.*, threads, thread_wait); killed after its first run, a rerun
 // keeps that run (its summary.json byte for byte) and redoes only the others; a failing run is
 // recorded and does not stop the others; the ballistic-limit search on a coarse scene
 // (tests/study/data/study-ballistic.json) brackets, converges to its tolerance and its
@@ -134,7 +134,7 @@ QList<QMap<QString, QString>> readCsv(const QString& path) {
 
 bool isCost(const QString& key) {
     return key == "wall_seconds" || key == "automaton_steps_per_second" ||
-           key.startsWith("stage_seconds.");
+           key.startsWith("stage_seconds.") || key == "threads" || key == "thread_wait";
 }
 
 // study.csv without the cost columns, by run directory.

@@ -3,7 +3,8 @@
 // - the plate impact (resources/scenes/plate-impact.json, run in this process on --threads
 //   threads, 1 by default): the elastic precursor's speed from its arrival at the target's free
 //   face, against c_L = sqrt((K + 4G/3)/rho0); the HEL of the summary against its closed form; the
-//   spall strength of the summary (the pull-back's acoustic estimate) against none;
+//   spall strength of the summary (the pull-back's acoustic estimate), the mean over 5 runs with
+//   the flyer moved by -2..+2 rows (kFlyerRowOffsets), against none;
 // - the penetration at 25 and 40 mm (table1's study with --scene and --set, one `mca run` per run,
 //   --jobs at a time; 25 mm only with --quick): dU/U0 and dl/l0, the mean over --seeds seeds (1
 //   with --quick);
@@ -24,6 +25,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,6 +67,15 @@ double number(const nlohmann::json& j, const char* key) {
     return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
+// The flyer's thickness is moved by these whole rows of the lattice, so that the spall plane (as
+// deep below the free face as the flyer is thick) falls at each of several places among the rows:
+// where it falls moves a run's spall estimate by 5-10 % at any d (docs/performance.md,
+// "Work-precision in 2D"), so the spall row is the mean over these runs, with its standard error,
+// as the penetration's are over seeds. The offsets are whole rows, 1.7 d on either side at most, so
+// the mean flyer is the scene's and the spread vanishes with d. The precursor and the HEL are
+// the nominal run's (0): the flyer's thickness does not change them.
+constexpr std::array<int, 5> kFlyerRowOffsets{-2, -1, 0, 1, 2};
+
 std::vector<Row> plateImpactRows(const Options& o, const std::string& outDir) {
     const std::vector<double> sizes =
         o.quick ? std::vector<double>{0.5e-3, 0.35e-3, 0.25e-3, 0.15e-3}
@@ -73,52 +84,77 @@ std::vector<Row> plateImpactRows(const Options& o, const std::string& outDir) {
     omp_set_num_threads(o.threads > 0 ? o.threads : 1);
     std::vector<Row> rows;
     for (double d : sizes) {
-        SceneDesc s = loadScene(path);
-        s.solver.automatonSize = d;
-        s.output.historyInterval = 0.0; // every step: the arrival to within a step
-        char name[64];
-        std::snprintf(name, sizeof name, "plate-impact-d=%gmm", d * 1e3);
-        RunOptions ro;
-        ro.outDir = (fs::path(outDir) / name).string();
-        ro.overwrite = true;
-        const RunReport r = runScene(s, ro);
-        const nlohmann::json& j = r.summary;
-        const MaterialDesc& m = s.material(s.plateImpact.target.material);
-        const double cL = std::sqrt((m.bulkModulus() + 4.0 * m.shearModulus / 3.0) / m.density);
-        const double helClosed = number(j, "hel_closed_form");
-        // The precursor's arrival: the free face at half the velocity the precursor gives it
-        // (2 HEL / (rho0 c_L), the closed forms'), after the impact at gap / velocity; the path
-        // from the impact face to the centres of the free-face row, target_thickness - d/2.
-        const double impact = 0.1 * d / s.plateImpact.velocity;
-        const double arrival =
-            arrivalTime(fs::path(ro.outDir) / "history.csv", helClosed / (m.density * cL));
-        const double speed = (number(j, "target_thickness") - 0.5 * d) / (arrival - impact);
-        const bool ok = r.status == RunReport::Status::Completed;
-        Row base;
-        base.caseName = "plate-impact";
-        base.d = d;
-        base.automata = number(j, "automata");
-        base.steps = number(j, "steps");
-        base.wall = number(j, "wall_seconds");
-        base.se = 0.0;
-        Row a = base, h = base, sp = base;
-        a.measure = "precursor_speed";
-        a.unit = "m/s";
-        a.value = ok ? speed : NAN;
-        a.closedForm = cL;
-        h.measure = "hel";
-        h.unit = "GPa";
-        h.value = ok ? number(j, "hel") : NAN; // 0: no precursor apart from the plastic wave
-        h.closedForm = helClosed;
+        const SceneDesc nominal = loadScene(path);
+        // The distance between rows along y (Lattice2D's fillPeriodic): close-packed rows along
+        // the faces at 0 degrees, zigzag rows at 30.
+        const double pitch =
+            nominal.plateImpact.orientation == 0.0 ? 0.5 * std::sqrt(3.0) * d : 0.5 * d;
+        std::vector<double> spall, wall;
+        Row base, a, h;
+        bool ok = true;
+        std::string failure;
+        for (int k : kFlyerRowOffsets) {
+            SceneDesc s = nominal;
+            s.solver.automatonSize = d;
+            s.output.historyInterval = 0.0; // every step: the arrival to within a step
+            s.plateImpact.flyer.thickness += k * pitch;
+            char name[80];
+            std::snprintf(name, sizeof name,
+                          k == 0 ? "plate-impact-d=%gmm" : "plate-impact-d=%gmm-flyer%+drows",
+                          d * 1e3, k);
+            RunOptions ro;
+            ro.outDir = (fs::path(outDir) / name).string();
+            ro.overwrite = true;
+            const RunReport r = runScene(s, ro);
+            const nlohmann::json& j = r.summary;
+            const bool done = r.status == RunReport::Status::Completed;
+            if (!done && ok) failure = r.message;
+            ok = ok && done;
+            spall.push_back(done ? number(j, "spall_strength") : NAN);
+            wall.push_back(number(j, "wall_seconds"));
+            if (k != 0) continue;
+            const MaterialDesc& m = s.material(s.plateImpact.target.material);
+            const double cL = std::sqrt((m.bulkModulus() + 4.0 * m.shearModulus / 3.0) / m.density);
+            const double helClosed = number(j, "hel_closed_form");
+            // The precursor's arrival: the free face at half the velocity the precursor gives it
+            // (2 HEL / (rho0 c_L), the closed forms'), after the impact at gap / velocity; the
+            // path from the impact face to the centres of the free-face row,
+            // target_thickness - d/2.
+            const double impact = 0.1 * d / s.plateImpact.velocity;
+            const double arrival =
+                arrivalTime(fs::path(ro.outDir) / "history.csv", helClosed / (m.density * cL));
+            const double speed = (number(j, "target_thickness") - 0.5 * d) / (arrival - impact);
+            base.caseName = "plate-impact";
+            base.d = d;
+            base.automata = number(j, "automata");
+            base.steps = number(j, "steps");
+            base.wall = number(j, "wall_seconds");
+            base.se = 0.0;
+            a = h = base;
+            a.measure = "precursor_speed";
+            a.unit = "m/s";
+            a.value = done ? speed : NAN;
+            a.closedForm = cL;
+            h.measure = "hel";
+            h.unit = "GPa";
+            h.value = done ? number(j, "hel") : NAN; // 0: no precursor apart from the plastic wave
+            h.closedForm = helClosed;
+        }
+        Row sp = base;
         sp.measure = "spall_strength";
         sp.unit = "GPa";
-        sp.value = ok ? number(j, "spall_strength") : NAN;
+        sp.seeds = static_cast<int>(spall.size());
+        sp.wall = statOf(wall).mean;
+        sp.value = ok ? statOf(spall).mean : NAN;
+        sp.se = ok ? statOf(spall).se : NAN;
         for (Row* row : {&a, &h, &sp}) rows.push_back(*row);
         std::printf(
             "  plate impact d %.3g mm: %s, %.0f automata, %.0f steps, %.2f s: c_L %.0f m/s, "
-            "HEL %.3f GPa, spall %.3f GPa\n",
-            d * 1e3, ok ? "completed" : r.message.c_str(), base.automata, base.steps, base.wall,
-            a.value, h.value / 1e9, sp.value / 1e9);
+            "HEL %.3f GPa, spall %.3f +- %.3f GPa (flyer -2..+2 rows:",
+            d * 1e3, ok ? "completed" : failure.c_str(), base.automata, base.steps, base.wall,
+            a.value, h.value / 1e9, sp.value / 1e9, sp.se / 1e9);
+        for (double v : spall) std::printf(" %.3f", v / 1e9);
+        std::printf(")\n");
         std::fflush(stdout);
     }
     return rows;

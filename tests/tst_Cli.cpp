@@ -28,6 +28,7 @@
 #include <QTest>
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 namespace {
@@ -476,6 +477,7 @@ void tst_Cli::bench() {
     // 7810, c0 4578, G 80 GPa).
     const double cL = std::sqrt((7810.0 * 4578.0 * 4578.0 + 4.0 * 80e9 / 3.0) / 7810.0);
     QSet<QString> measures;
+    std::map<double, double> spall; // by d
     for (const QString& line : lines) {
         const QStringList c = line.split(',');
         QCOMPARE(c.size(), header.size());
@@ -497,7 +499,12 @@ void tst_Cli::bench() {
         } else if (measure == "hel" && d < 0.2e-3) { // resolved from 0.15 mm on
             QVERIFY2(within(value, 1.338e9, 0.15), qPrintable(line));
         } else if (measure == "spall_strength") {
+            // The mean over 5 runs, the flyer moved by -2..+2 rows, with its standard error.
             QVERIFY2(value > 0.5e9 && value < 10e9, qPrintable(line));
+            QVERIFY2(num(col("seeds")) == 5, qPrintable(line));
+            QVERIFY2(num(col("value_se")) > 0 && num(col("value_se")) < 0.2 * value,
+                     qPrintable(line));
+            spall[d] = value;
         } else if (measure.endsWith("_ratio")) {
             QVERIFY2(value > 0 && value < 1, qPrintable(line));
         }
@@ -506,6 +513,12 @@ void tst_Cli::bench() {
             QVERIFY2(err == 0 && num(cFinest) == value, qPrintable(line));
     }
     QCOMPARE(measures.size(), 5);
+    // Issue 17: the spall strength converges, 0.5 against 0.25 mm within 10 % (5.8 % measured).
+    QVERIFY2(spall.count(0.5e-3) && spall.count(0.25e-3), "no spall row at 0.5 or 0.25 mm");
+    QVERIFY2(within(spall[0.5e-3], spall[0.25e-3], 0.10),
+             qPrintable(QStringLiteral("spall %1 GPa at 0.5 mm, %2 GPa at 0.25 mm")
+                            .arg(spall[0.5e-3] / 1e9)
+                            .arg(spall[0.25e-3] / 1e9)));
 }
 
 // `mca bench stream --quick`: the triad's table (3 sizes x 1 and 2 threads) with a positive,

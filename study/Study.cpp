@@ -1,6 +1,7 @@
 // Study: the study file, its runs and their results (Study.hpp).
 #include "Study.hpp"
 
+#include "mca/Run.hpp"
 #include "mca/SceneIO.hpp"
 
 #include <algorithm>
@@ -381,8 +382,7 @@ std::vector<std::pair<std::string, std::string>> flattenSummary(const nlohmann::
 }
 
 bool isCostKey(const std::string& key) {
-    return key == "wall_seconds" || key == "automaton_steps_per_second" ||
-           key.starts_with("stage_seconds.") || key == "threads" || key == "thread_wait";
+    return mca::isMachineSummaryKey(key);
 }
 
 void writeFileAtomically(const std::string& file, const std::string& text) {

@@ -42,27 +42,41 @@ struct Case {
     const char* name;
     const char* scene; // under resources/scenes
     std::vector<std::string> overrides;
-    int steps;                            // steps before the state hash
+    int steps;                             // steps before the state hash
     std::vector<std::string> runOverrides; // on top of overrides, for the short runScene run
 };
 
 // The shipped scenes, and the bench scenes of `mca bench throughput` (chain N=10000, compression
-// at 0.25 mm, penetration at 0.5 and 1 mm) and the plate impact (900 steps: past the spall). The short runs end early enough to keep the test fast
-// but late enough to reach what each scene measures (the chain's reflections, the compression's
-// plastic front, the penetration's impact with fracture and contacts).
+// at 0.25 mm, penetration at 0.5 and 1 mm) and the plate impact (900 steps: past the spall). The
+// short runs end early enough to keep the test fast but late enough to reach what each scene
+// measures (the chain's reflections, the compression's plastic front, the penetration's impact with
+// fracture and contacts).
 std::vector<Case> cases() {
     return {
         {"chain-linear", "chain-linear.json", {}, 3000, {}},
         {"chain-hugoniot", "chain-hugoniot.json", {}, 3000, {}},
-        {"chain N=10000", "chain-hugoniot.json", {"chain.automata=10000"}, 200, {"solver.end_time=5e-6"}},
+        {"chain N=10000",
+         "chain-hugoniot.json",
+         {"chain.automata=10000"},
+         200,
+         {"solver.end_time=5e-6"}},
         {"compression", "compression.json", {}, 300, {}},
-        {"compression d=0.25mm", "compression.json", {"solver.automaton_size=0.25e-3"}, 50,
+        {"compression d=0.25mm",
+         "compression.json",
+         {"solver.automaton_size=0.25e-3"},
+         50,
          {"solver.end_time=1e-6"}},
         {"penetration d=0.5mm", "penetration.json", {}, 150, {"solver.end_time=3e-6"}},
-        {"penetration d=1mm", "penetration.json", {"solver.automaton_size=1e-3"}, 600,
+        {"penetration d=1mm",
+         "penetration.json",
+         {"solver.automaton_size=1e-3"},
+         600,
          {"solver.end_time=1.5e-5"}},
-        {"penetration d=1mm exact reference", "penetration.json",
-         {"solver.automaton_size=1e-3", "solver.exact_reference=true"}, 300, {}},
+        {"penetration d=1mm exact reference",
+         "penetration.json",
+         {"solver.automaton_size=1e-3", "solver.exact_reference=true"},
+         300,
+         {}},
         {"plate-impact", "plate-impact.json", {}, 900, {}},
     };
 }
@@ -106,11 +120,9 @@ std::string stateHash(const Case& c, int threads) {
 // The summary without what depends on the machine (wall time, speed, per-stage seconds, the
 // threads and what they do at a barrier), flattened to dotted keys.
 void flatten(const json& j, const std::string& prefix, json& out) {
-    static const std::set<std::string> machine = {"wall_seconds", "automaton_steps_per_second",
-                                                  "stage_seconds", "threads", "thread_wait"};
     if (j.is_object()) {
         for (auto it = j.begin(); it != j.end(); ++it) {
-            if (prefix.empty() && machine.count(it.key())) continue;
+            if (prefix.empty() && mca::isMachineSummaryKey(it.key())) continue;
             flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
         }
     } else {
@@ -164,10 +176,12 @@ json measure(const Case& c, bool withRun = true) {
 std::string differences(const std::string& name, const json& want, const json& got) {
     std::string out;
     auto line = [&](const std::string& what, const json& a, const json& b) {
-        out += "  " + name + ": " + what + " moved: golden " + a.dump() + ", now " + b.dump() + "\n";
+        out +=
+            "  " + name + ": " + what + " moved: golden " + a.dump() + ", now " + b.dump() + "\n";
     };
     for (const char* key : {"steps", "hash_1_thread", "hash_2_threads"})
-        if (want.value(key, json()) != got.value(key, json())) line(key, want.value(key, json()), got.value(key, json()));
+        if (want.value(key, json()) != got.value(key, json()))
+            line(key, want.value(key, json()), got.value(key, json()));
     for (const char* group : {"summary", "files"}) {
         const json& w = want.contains(group) ? want[group] : json::object();
         const json& g = got.contains(group) ? got[group] : json::object();
@@ -178,7 +192,8 @@ std::string differences(const std::string& name, const json& want, const json& g
             const json a = w.contains(k) ? w[k] : json("(absent)");
             const json b = g.contains(k) ? g[k] : json("(absent)");
             // Numbers compare by value (JSON keeps every double's 17 digits); the rest as written.
-            const bool same = a.is_number() && b.is_number() ? a.get<double>() == b.get<double>() : a == b;
+            const bool same =
+                a.is_number() && b.is_number() ? a.get<double>() == b.get<double>() : a == b;
             if (!same) line(std::string(group) + "." + k, a, b);
         }
     }
@@ -211,7 +226,8 @@ void tst_Golden::sameResultsAsGolden() {
     const json got = json::parse(measure(c, withRun).dump());
     // The determinism the golden values rest on: 1 and 2 threads give the same state.
     QVERIFY2(got["hash_1_thread"] == got["hash_2_threads"],
-             qPrintable(QString("%1: 2 threads give %2, 1 thread %3").arg(c.name)
+             qPrintable(QString("%1: 2 threads give %2, 1 thread %3")
+                            .arg(c.name)
                             .arg(QString::fromStdString(got["hash_2_threads"].get<std::string>()),
                                  QString::fromStdString(got["hash_1_thread"].get<std::string>()))));
     json golden = json::object();

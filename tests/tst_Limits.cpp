@@ -7,6 +7,8 @@
 // after a step with exit 143/130, saying so, with a checkpoint of that step that --resume
 // continues to the files of a run never stopped, byte for byte. The files are read with Qt and
 // h5py (Debian's python3-h5py), not with the code under test.
+#include "mca/Run.hpp"
+
 #include <QDir>
 #include <QFile>
 #include <QJsonDocument>
@@ -356,8 +358,7 @@ private slots:
         QVERIFY(!a.isEmpty());
         QCOMPARE(b.keys(), a.keys());
         for (const QString& key : a.keys())
-            if (key != "wall_seconds" && key != "automaton_steps_per_second" &&
-                key != "stage_seconds" && key != "threads" && key != "thread_wait")
+            if (!mca::isMachineSummaryKey(key.toStdString()))
                 QVERIFY2(a[key] == b[key], qPrintable("summary differs: " + key));
     }
 };

@@ -405,9 +405,7 @@ void tst_Penetration::summaryIndependentOfOutputs() {
     QCOMPARE(bare.status, written.status);
     int compared = 0;
     for (const auto& [key, value] : written.summary.items()) {
-        if (key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds" ||
-            key == "threads" || key == "thread_wait")
-            continue;
+        if (mca::isMachineSummaryKey(key)) continue;
         QVERIFY2(bare.summary.contains(key), key.c_str());
         QVERIFY2(bare.summary.at(key) == value,
                  qPrintable(QString("%1: %2 without files, %3 with them")

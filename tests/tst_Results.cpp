@@ -92,8 +92,7 @@ QJsonObject readJson(const QString& path) {
 // What a resumed run may differ in: the cost of the run, measured in wall-clock time, and the
 // threads it ran on (and what they did at a barrier).
 bool isCost(const QString& key) {
-    return key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds" ||
-           key == "threads" || key == "thread_wait";
+    return mca::isMachineSummaryKey(key.toStdString());
 }
 
 } // namespace

@@ -277,7 +277,7 @@ void summarizeRun(RunReport& report, const SceneDesc& scene, const Simulation& s
     s["automata"] = sim.automata.size();
     s["pairs"] = sim.pairs.size();
     s["wall_seconds"] = times.wallSeconds;
-    s["threads"] = omp_get_max_threads(); // the solver's, for this run
+    s["threads"] = omp_get_max_threads();   // the solver's, for this run
     s["thread_wait"] = threadWaitSetting(); // what they do at a barrier (mca/ThreadWait.hpp)
     const auto automata = static_cast<double>(sim.automata.size());
     s["automaton_steps_per_second"] =
@@ -414,6 +414,11 @@ void summarizeResults(nlohmann::json& s, SceneRecorder& recorder, const Simulati
     s["ended_by"] = sim.stopped() ? "instability" : why.empty() ? "end_time" : why;
     s["capped_automata"] = sim.cappedAutomata();
     summarizeEnergy(s, energy);
+}
+
+bool isMachineSummaryKey(std::string_view key) {
+    return key == "wall_seconds" || key == "automaton_steps_per_second" || key == "stage_seconds" ||
+           key.starts_with("stage_seconds.") || key == "threads" || key == "thread_wait";
 }
 
 RunReport runScene(const SceneDesc& scene, const RunOptions& options) {

@@ -24,6 +24,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 namespace mca {
 
@@ -80,6 +81,12 @@ public:
 void prepareOutputDir(const std::string& outDir, bool overwrite);
 
 RunReport runScene(const SceneDesc& scene, const RunOptions& options);
+
+// The summary.json keys that depend on the machine and not on the physics: the cost of the run
+// (wall_seconds, automaton_steps_per_second, stage_seconds and, flattened, stage_seconds.NAME) and
+// the threads it ran on (threads, thread_wait). Two runs of one scene, on any thread count, agree
+// in every other key; the tests and the study's resume compare those.
+bool isMachineSummaryKey(std::string_view key);
 
 class SceneRecorder;
 class Simulation;

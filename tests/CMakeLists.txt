@@ -44,6 +44,8 @@ target_link_libraries(tst_Results PRIVATE mca_results)
 add_dependencies(tst_Results mca)
 mca_add_test(tst_Limits LABEL core)
 add_dependencies(tst_Limits mca)
+mca_add_test(tst_Kernels LABEL core) # the SIMD kernels against the scalar ones
+target_include_directories(tst_Kernels PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # step/
 
 # tst_Gui: the main window driven through its widgets, headless. It runs under `xvfb-run -a` with
 # Qt's xcb platform and GLX (docs/architecture.md traps: a shown QOpenGLWidget crashes Qt 6.4 under

@@ -14,6 +14,10 @@
 
 #if MCA_STEP_AVX2
 #include <immintrin.h>
+
+#ifndef MCA_TRIAL_HW_GATHER
+#define MCA_TRIAL_HW_GATHER 0
+#endif
 #endif
 
 namespace mca {
@@ -99,15 +103,37 @@ namespace {
     return _mm256_castsi256_pd(equal ? eq : _mm256_xor_si256(eq, _mm256_set1_epi64x(-1)));
 }
 
-// hourglassSide() on 4 lanes: gathers of automata id under mask; 0 where exx is NaN.
-[[gnu::target("avx2")]] inline __m256d hourglassSides(const AutomatonView& a, __m256d h, __m128i id,
-                                                      __m256d mask, __m256d gx, __m256d gy,
-                                                      __m256d gxy, __m256d e) {
-    const __m256d zero = _mm256_setzero_pd();
-    const __m256d exx = _mm256_mask_i32gather_pd(zero, a.exx, id, mask, 8);
-    const __m256d eyy = _mm256_mask_i32gather_pd(zero, a.eyy, id, mask, 8);
-    const __m256d exy = _mm256_mask_i32gather_pd(zero, a.exy, id, mask, 8);
-    const __m256d tk = _mm256_mask_i32gather_pd(zero, a.tangentK, id, mask, 8);
+// The automata of 4 pairs, as a vector (for the hardware gather) and as scalars.
+struct Index4 {
+    __m128i v;
+    std::size_t s[4];
+};
+
+[[gnu::target("avx2")]] inline Index4 index4(const std::int32_t* at) {
+    return {_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)),
+            {static_cast<std::size_t>(at[0]), static_cast<std::size_t>(at[1]),
+             static_cast<std::size_t>(at[2]), static_cast<std::size_t>(at[3])}};
+}
+
+// base[id] per lane (every pair holds real automata, so lanes outside mask load too; their
+// results are blended away).
+[[gnu::target("avx2")]] inline __m256d gather(const double* base, const Index4& id, __m256d mask) {
+#if MCA_TRIAL_HW_GATHER
+    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, id.v, mask, 8);
+#else
+    (void)mask;
+    return _mm256_set_pd(base[id.s[3]], base[id.s[2]], base[id.s[1]], base[id.s[0]]);
+#endif
+}
+
+// hourglassSide() on 4 lanes; 0 where exx is NaN.
+[[gnu::target("avx2")]] inline __m256d hourglassSides(const AutomatonView& a, __m256d h,
+                                                      const Index4& id, __m256d mask, __m256d gx,
+                                                      __m256d gy, __m256d gxy, __m256d e) {
+    const __m256d exx = gather(a.exx, id, mask);
+    const __m256d eyy = gather(a.eyy, id, mask);
+    const __m256d exy = gather(a.exy, id, mask);
+    const __m256d tk = gather(a.tangentK, id, mask);
     const __m256d fitted = _mm256_add_pd(
         _mm256_add_pd(_mm256_mul_pd(gx, exx), _mm256_mul_pd(gy, eyy)), _mm256_mul_pd(gxy, exy));
     const __m256d side = _mm256_mul_pd(_mm256_mul_pd(h, tk), _mm256_sub_pd(e, fitted));
@@ -141,12 +167,9 @@ namespace {
             _mm256_storeu_pd(p.hgJ + k, zero);
             continue;
         }
-        const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p.i + k));
-        const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p.j + k));
-        const __m256d Gi = _mm256_mask_i32gather_pd(zero, shear, i, active, 8);
-        const __m256d Gj = _mm256_mask_i32gather_pd(zero, shear, j, active, 8);
-        const __m256d dEpsVi = _mm256_mask_i32gather_pd(zero, a.dEpsV, i, active, 8);
-        const __m256d dEpsVj = _mm256_mask_i32gather_pd(zero, a.dEpsV, j, active, 8);
+        const Index4 i = index4(p.i + k), j = index4(p.j + k);
+        const __m256d Gi = gather(shear, i, active), Gj = gather(shear, j, active);
+        const __m256d dEpsVi = gather(a.dEpsV, i, active), dEpsVj = gather(a.dEpsV, j, active);
         const __m256d twoGi = _mm256_mul_pd(two, Gi), twoGj = _mm256_mul_pd(two, Gj);
         const __m256d dsI = _mm256_mul_pd(
             twoGi, _mm256_sub_pd(_mm256_loadu_pd(p.dEpsI + k), _mm256_mul_pd(vv, dEpsVi)));

@@ -130,7 +130,8 @@ void tst_Kernels::init() {
 #if !MCA_STEP_AVX2
     QSKIP("not an x86 build: no AVX2 kernel");
 #else
-    if (!step::cpuHasAvx2()) QSKIP("this CPU has no AVX2: the passes run the scalar kernels");
+    if (!step::cpuHasAvx2())
+        QSKIP("no AVX2 on this CPU (or MCA_SIMD=off): the passes run the scalar kernels");
 #endif
 }
 

@@ -10,6 +10,7 @@
 #include "step/Views.hpp"
 #include "step/Work.hpp"
 
+#include <cstdlib>
 #include <cstring>
 
 #if MCA_STEP_AVX2
@@ -83,8 +84,10 @@ inline double hourglassSide(const AutomatonView& a, double h, std::int32_t id, d
 #if MCA_STEP_AVX2
 
 bool cpuHasAvx2() {
-    // __builtin_cpu_supports checks the OS's YMM state too (XGETBV), not only CPUID.
+    // __builtin_cpu_supports checks the OS's YMM state too (XGETBV), not only CPUID. MCA_SIMD=off
+    // in the environment keeps the scalar kernels (to test and time them on an AVX2 machine).
     static const bool has = [] {
+        if (const char* e = std::getenv("MCA_SIMD"); e && std::strcmp(e, "off") == 0) return false;
         __builtin_cpu_init();
         return __builtin_cpu_supports("avx2") != 0;
     }();

@@ -22,7 +22,8 @@ namespace mca::step {
 void trialBlockScalar(PairView p, AutomatonView a, const double* __restrict shear, double vol,
                       double h, std::size_t begin, std::size_t end);
 
-// Whether this CPU (and its OS) runs AVX2; asked once. Always false where MCA_STEP_AVX2 is 0.
+// Whether this CPU (and its OS) runs AVX2; asked once. Always false where MCA_STEP_AVX2 is 0,
+// and where the environment sets MCA_SIMD=off (the scalar kernels then run everywhere).
 bool cpuHasAvx2();
 
 #if MCA_STEP_AVX2

@@ -15,10 +15,6 @@
 
 #if MCA_STEP_AVX2
 #include <immintrin.h>
-
-#ifndef MCA_TRIAL_HW_GATHER
-#define MCA_TRIAL_HW_GATHER 0
-#endif
 #endif
 
 namespace mca {
@@ -106,37 +102,45 @@ namespace {
     return _mm256_castsi256_pd(equal ? eq : _mm256_xor_si256(eq, _mm256_set1_epi64x(-1)));
 }
 
-// The automata of 4 pairs, as a vector (for the hardware gather) and as scalars.
+// The automata of 4 pairs.
 struct Index4 {
-    __m128i v;
     std::size_t s[4];
 };
 
-[[gnu::target("avx2")]] inline Index4 index4(const std::int32_t* at) {
-    return {_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)),
-            {static_cast<std::size_t>(at[0]), static_cast<std::size_t>(at[1]),
+inline Index4 index4(const std::int32_t* at) {
+    return {{static_cast<std::size_t>(at[0]), static_cast<std::size_t>(at[1]),
              static_cast<std::size_t>(at[2]), static_cast<std::size_t>(at[3])}};
 }
 
-// base[id] per lane (every pair holds real automata, so lanes outside mask load too; their
-// results are blended away).
-[[gnu::target("avx2")]] inline __m256d gather(const double* base, const Index4& id, __m256d mask) {
-#if MCA_TRIAL_HW_GATHER
-    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, id.v, mask, 8);
-#else
-    (void)mask;
+// base[id] per lane, by 4 scalar loads: on this project's Zen 5 machine the kernel ran 1.63x the
+// scalar one, against 1.23x with vgatherdpd (docs/performance.md "SIMD with runtime dispatch").
+// Every pair holds real automata, so lanes the caller masks out load too; their results are
+// blended away.
+[[gnu::target("avx2")]] inline __m256d gather(const double* base, const Index4& id) {
     return _mm256_set_pd(base[id.s[3]], base[id.s[2]], base[id.s[1]], base[id.s[0]]);
-#endif
+}
+
+// The path work of one side of 4 pairs before its factor S (the scalar loop's pathI term):
+// vol q0 (s_old + ds/2) dEps_v + (q - q0) (tau_old + G dGam) dGam.
+[[gnu::target("avx2")]] inline __m256d sidePathWork(__m256d vol, __m256d q0, __m256d sOld,
+                                                    __m256d ds, __m256d dEpsV, __m256d q,
+                                                    __m256d tauOld, __m256d G, __m256d dGam) {
+    const __m256d half = _mm256_set1_pd(0.5);
+    const __m256d volume = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(vol, q0), _mm256_add_pd(sOld, _mm256_mul_pd(half, ds))), dEpsV);
+    const __m256d arm = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_sub_pd(q, q0), _mm256_add_pd(tauOld, _mm256_mul_pd(G, dGam))), dGam);
+    return _mm256_add_pd(volume, arm);
 }
 
 // hourglassSide() on 4 lanes; 0 where exx is NaN.
 [[gnu::target("avx2")]] inline __m256d hourglassSides(const AutomatonView& a, __m256d h,
-                                                      const Index4& id, __m256d mask, __m256d gx,
-                                                      __m256d gy, __m256d gxy, __m256d e) {
-    const __m256d exx = gather(a.exx, id, mask);
-    const __m256d eyy = gather(a.eyy, id, mask);
-    const __m256d exy = gather(a.exy, id, mask);
-    const __m256d tk = gather(a.tangentK, id, mask);
+                                                      const Index4& id, __m256d gx, __m256d gy,
+                                                      __m256d gxy, __m256d e) {
+    const __m256d exx = gather(a.exx, id);
+    const __m256d eyy = gather(a.eyy, id);
+    const __m256d exy = gather(a.exy, id);
+    const __m256d tk = gather(a.tangentK, id);
     const __m256d fitted = _mm256_add_pd(
         _mm256_add_pd(_mm256_mul_pd(gx, exx), _mm256_mul_pd(gy, eyy)), _mm256_mul_pd(gxy, exy));
     const __m256d side = _mm256_mul_pd(_mm256_mul_pd(h, tk), _mm256_sub_pd(e, fitted));
@@ -154,7 +158,7 @@ struct Index4 {
                                                            double vol, double h, std::size_t begin,
                                                            std::size_t end) {
     const __m256d zero = _mm256_setzero_pd();
-    const __m256d two = _mm256_set1_pd(2.0), half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0);
+    const __m256d two = _mm256_set1_pd(2.0), one = _mm256_set1_pd(1.0);
     const __m256d vv = _mm256_set1_pd(vol), vh = _mm256_set1_pd(h);
     const bool hourglass = !(h <= 0.0); // the scalar loop's `if (h <= 0.0) continue;`
     std::size_t k = begin;
@@ -171,8 +175,8 @@ struct Index4 {
             continue;
         }
         const Index4 i = index4(p.i + k), j = index4(p.j + k);
-        const __m256d Gi = gather(shear, i, active), Gj = gather(shear, j, active);
-        const __m256d dEpsVi = gather(a.dEpsV, i, active), dEpsVj = gather(a.dEpsV, j, active);
+        const __m256d Gi = gather(shear, i), Gj = gather(shear, j);
+        const __m256d dEpsVi = gather(a.dEpsV, i), dEpsVj = gather(a.dEpsV, j);
         const __m256d twoGi = _mm256_mul_pd(two, Gi), twoGj = _mm256_mul_pd(two, Gj);
         const __m256d dsI = _mm256_mul_pd(
             twoGi, _mm256_sub_pd(_mm256_loadu_pd(p.dEpsI + k), _mm256_mul_pd(vv, dEpsVi)));
@@ -185,26 +189,12 @@ struct Index4 {
         const __m256d qi = _mm256_loadu_pd(p.qi + k), qj = _mm256_loadu_pd(p.qj + k);
         {
             const __m256d S = _mm256_loadu_pd(p.area + k);
-            const __m256d volI =
-                _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(vv, q0i),
-                                            _mm256_add_pd(sIOld, _mm256_mul_pd(half, dsI))),
-                              dEpsVi);
-            const __m256d armI =
-                _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(qi, q0i),
-                                            _mm256_add_pd(tauIOld, _mm256_mul_pd(Gi, dGamI))),
-                              dGamI);
-            const __m256d volJ =
-                _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(vv, q0j),
-                                            _mm256_add_pd(sJOld, _mm256_mul_pd(half, dsJ))),
-                              dEpsVj);
-            const __m256d armJ =
-                _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(qj, q0j),
-                                            _mm256_add_pd(tauJOld, _mm256_mul_pd(Gj, dGamJ))),
-                              dGamJ);
-            const __m256d pathI = _mm256_add_pd(_mm256_loadu_pd(p.pathI + k),
-                                                _mm256_mul_pd(S, _mm256_add_pd(volI, armI)));
-            const __m256d pathJ = _mm256_add_pd(_mm256_loadu_pd(p.pathJ + k),
-                                                _mm256_mul_pd(S, _mm256_add_pd(volJ, armJ)));
+            const __m256d workI = sidePathWork(vv, q0i, sIOld, dsI, dEpsVi, qi, tauIOld, Gi, dGamI);
+            const __m256d workJ = sidePathWork(vv, q0j, sJOld, dsJ, dEpsVj, qj, tauJOld, Gj, dGamJ);
+            const __m256d pathI =
+                _mm256_add_pd(_mm256_loadu_pd(p.pathI + k), _mm256_mul_pd(S, workI));
+            const __m256d pathJ =
+                _mm256_add_pd(_mm256_loadu_pd(p.pathJ + k), _mm256_mul_pd(S, workJ));
             _mm256_storeu_pd(p.pathI + k, _mm256_and_pd(both, pathI));
             _mm256_storeu_pd(p.pathJ + k, _mm256_and_pd(both, pathJ));
         }
@@ -227,10 +217,8 @@ struct Index4 {
         const __m256d gxy = _mm256_mul_pd(_mm256_mul_pd(two, nx), ny);
         const __m256d eI = _mm256_sub_pd(_mm256_div_pd(qi, q0i), one);
         const __m256d eJ = _mm256_sub_pd(_mm256_div_pd(qj, q0j), one);
-        _mm256_storeu_pd(p.hgI + k,
-                         _mm256_and_pd(both, hourglassSides(a, vh, i, both, gx, gy, gxy, eI)));
-        _mm256_storeu_pd(p.hgJ + k,
-                         _mm256_and_pd(both, hourglassSides(a, vh, j, both, gx, gy, gxy, eJ)));
+        _mm256_storeu_pd(p.hgI + k, _mm256_and_pd(both, hourglassSides(a, vh, i, gx, gy, gxy, eI)));
+        _mm256_storeu_pd(p.hgJ + k, _mm256_and_pd(both, hourglassSides(a, vh, j, gx, gy, gxy, eJ)));
     }
     if (k < end) trialBlockScalar(p, a, shear, vol, h, k, end);
 }

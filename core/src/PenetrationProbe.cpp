@@ -111,7 +111,8 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
     const auto bins = static_cast<std::size_t>(std::ceil(s.length / (2.0 * d_))) + 1;
     binMass_.assign(bins, 0.0);
     binLat_.assign(bins, 0.0);
-    std::vector<int> binCount(bins, 0);
+    binCount_.assign(bins, 0);
+    std::vector<int>& binCount = binCount_;
     for (std::size_t k = 0; k < a.size(); ++k) {
         if (!member_[k]) continue;
         const double axial = a.x[k] * ax_ + a.y[k] * ay_;

@@ -185,7 +185,7 @@ public:
         lastRowStep_ = sim.steps();
         lastEnergy_ = sim.energy();
         row_.clear();
-        series_.sample(sim, row_);
+        series_.sample(sim, lastEnergy_, row_);
         if (!history_.isOpen()) return false;
         series_.writeRow(history_.get(), row_.data());
         std::fputc('\n', history_.get());

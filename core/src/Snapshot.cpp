@@ -216,12 +216,12 @@ SeriesSampler::SeriesSampler(const SceneDesc& scene, const Simulation& sim,
 
 SeriesSampler::~SeriesSampler() = default;
 
-void SeriesSampler::sample(const Simulation& sim, std::vector<double>& values) {
+void SeriesSampler::sample(const Simulation& sim, const EnergyBalance& e,
+                           std::vector<double>& values) {
     values.push_back(sim.time());
     values.push_back(static_cast<double>(sim.steps()));
     values.push_back(sim.dt());
     recorder_->sample(sim, values);
-    const EnergyBalance e = sim.energy();
     values.insert(values.end(), {e.kinetic, e.elastic + e.sidePath, e.dissipated(), e.boundaryWork,
                                  e.relativeError(), static_cast<double>(sim.cappedAutomata())});
 }

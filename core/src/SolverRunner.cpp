@@ -129,7 +129,7 @@ void SolverRunner::setState(RunState s) {
 void SolverRunner::sampleSeries(const Simulation& sim) {
     if (sim.steps() == lastSeriesStep_) return;
     lastSeriesStep_ = sim.steps();
-    sampler_->sample(sim, pendingSeries_);
+    sampler_->sample(sim, sim.energy(), pendingSeries_);
     nextSeriesTime_ = sim.time() + seriesInterval_;
 }
 

@@ -96,6 +96,7 @@ private:
     std::vector<std::int32_t> parent_, count_;
     std::vector<std::uint8_t> member_;
     std::vector<double> binMass_, binLat_;
+    std::vector<int> binCount_;
 };
 
 } // namespace mca

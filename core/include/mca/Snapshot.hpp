@@ -8,9 +8,9 @@
 // Simulation it came from.
 //
 // Fields are a closed list (Field) with name and unit metadata. A field a scene does not have yet
-// (von Mises stress in the 1D chain, say) is still filled, with zeros, and flagged not available, so
-// a viewer's structure does not depend on the scene type. Positions and fields are float: they are
-// for display and export, not for restarting a run (a checkpoint is another thing).
+// (von Mises stress in the 1D chain, say) is still filled, with zeros, and flagged not available,
+// so a viewer's structure does not depend on the scene type. Positions and fields are float: they
+// are for display and export, not for restarting a run (a checkpoint is another thing).
 //
 // Time series are a table whose columns are fixed for a run (SeriesSampler::columns) and whose rows
 // carry a run-wide row number. The triple buffer may drop a snapshot that the reader never took,
@@ -32,6 +32,7 @@
 namespace mca {
 
 class Simulation;
+struct EnergyBalance;
 struct SceneDesc;
 
 // Per-automaton scalar fields. Append new fields before Count; viewers iterate 0..Count.
@@ -117,15 +118,15 @@ struct SeriesBlock {
 
 struct Snapshot {
     // Counters.
-    std::int64_t serial = 0;   // 1, 2, 3, ... in publication order within a run
-    double time = 0.0;         // simulated time, s
+    std::int64_t serial = 0; // 1, 2, 3, ... in publication order within a run
+    double time = 0.0;       // simulated time, s
     std::int64_t step = 0;
-    double dt = 0.0;           // current time step, s
-    double endTime = 0.0;      // scene's end time, s
-    double wallSeconds = 0.0;  // solver wall time so far, pauses excluded, s
+    double dt = 0.0;                      // current time step, s
+    double endTime = 0.0;                 // scene's end time, s
+    double wallSeconds = 0.0;             // solver wall time so far, pauses excluded, s
     double automatonStepsPerSecond = 0.0; // over the run so far, pauses excluded
     RunState state = RunState::Starting;
-    std::string message;       // why it is Unstable or Failed; a warning otherwise ("" if none)
+    std::string message; // why it is Unstable or Failed; a warning otherwise ("" if none)
 
     // Automata, index k = automaton k of the Simulation.
     std::vector<float> x, y;   // centre, m
@@ -174,9 +175,10 @@ public:
     SeriesSampler& operator=(const SeriesSampler&) = delete;
 
     const std::vector<std::string>& columns() const { return columns_; }
-    // Appends one row (columns().size() values) to `values`. Not const: the rod's measures keep a
-    // running maximum and scratch space.
-    void sample(const Simulation& sim, std::vector<double>& values);
+    // Appends one row (columns().size() values) to `values`; `energy` is sim.energy(), which the
+    // caller has already computed (it costs about as much as the rest of the row). Not const: the
+    // rod's measures keep a running maximum and scratch space.
+    void sample(const Simulation& sim, const EnergyBalance& energy, std::vector<double>& values);
     // history.csv's header line and one row of it (`row`: columns().size() values), each value
     // in its column's format, without the newline.
     std::string header() const;

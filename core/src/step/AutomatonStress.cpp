@@ -40,10 +40,11 @@ Homogenised homogenisedOne(const Pairs& p, const Automata& a, const step::Incide
     const double sm = manyBody ? a.sigmaM[k] : 0.0; // without the term no side carries sigma_m
     const double jac = 1.0 + a.epsV[k];
     const double perVolume = 1.0 / (a.volume0[k] * (jac > 0.0 ? jac : 1.0));
-    // w0: the side's S q0 / Omega0 (computed where the incidence lists are built).
-    inc.forEach(k, [&](std::size_t q, bool sideJ, double w0) {
-        // Linked pairs only: a contact's s and tau are the state of its contact law (capped at the
-        // overlap's elastic force and by friction), not part of the automaton's stress.
+    // w0: the side's S q0 / Omega0 (computed where the incidence lists are built). Linked pairs
+    // only, so the lattice list (a contact is never linked): a contact's s and tau are the state
+    // of its contact law (capped at the overlap's elastic force and by friction), not part of the
+    // automaton's stress.
+    inc.forEachLattice(k, [&](std::size_t q, bool sideJ, double w0) {
         if (!p.active[q] || p.state[q] != PairState::Linked) return;
         const double nx = p.nx[q], ny = p.ny[q], tx = -ny, ty = nx;
         const double nnxx = nx * nx, nnyy = ny * ny, nnxy = nx * ny;
@@ -80,7 +81,7 @@ bool sideShift(const Pairs& p, const Automata& a, const step::Incidence& inc, st
     const double jac = 1.0 + a.epsV[k];
     const double perVolume = 1.0 / (a.volume0[k] * (jac > 0.0 ? jac : 1.0));
     laws::SideMap map;
-    inc.forEach(k, [&](std::size_t q, bool sideJ) {
+    inc.forEachLattice(k, [&](std::size_t q, bool sideJ) {
         if (!p.active[q] || p.state[q] != PairState::Linked) return;
         map.add(p.area[q] * (sideJ ? p.qj[q] : p.qi[q]) * perVolume, p.nx[q], p.ny[q]);
     });
@@ -240,7 +241,7 @@ double Simulation::returnDissipation(std::size_t k, double M, const double* b) c
     const double vol = config.manyBody ? step::kThird : 0.0;
     const double dEpsV = a.dEpsV[k];
     double side = 0.0, path = 0.0;
-    work_->lists().forEach(k, [&](std::size_t q, bool sideJ) {
+    work_->lists().forEachLattice(k, [&](std::size_t q, bool sideJ) {
         if (!p.active[q] || p.state[q] != PairState::Linked) return;
         const double S = p.area[q], q0 = sideJ ? p.q0j[q] : p.q0i[q],
                      arm = sideJ ? p.qj[q] : p.qi[q];

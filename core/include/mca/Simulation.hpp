@@ -249,12 +249,11 @@ private:
 
     // Energy bookkeeping (step/Energy.cpp).
     void checkEnergy(); // the blow-up check of the total energy, every dtUpdateInterval steps
-    double drivenPower() const;       // power done on the system by the driven automata, W
-    double verletKineticTerm() const; // dt^2/8 sum F^2/m (+ torques), J: see energy()
+    double drivenPower() const; // power done on the system by the driven automata, W
+    // energy(), with Verlet's kinetic term dt^2/8 sum F^2/m (+ torques) and sum m c0^2, J.
+    EnergyBalance energyParts(double& verlet, double& scale) const;
     // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
     double hourglassSideEnergy(std::size_t k) const;
-    double hourglassEnergy() const; // over the linked pairs, J
-    double contactEnergy() const;   // over the contacts, J
     double contactHalfEnergy(std::size_t k,
                              std::int32_t id) const; // side id's half of contact k, J
 

@@ -19,51 +19,88 @@ double Simulation::drivenPower() const {
     return power;
 }
 
+// One pass over the automata and one over the pairs, in blocks on the solver's threads, each
+// block's sums added in block order (so the bits do not depend on the thread count). Called for
+// every history row and by the blow-up check every dtUpdateInterval steps: done serially it cost
+// about as much as a third of a step.
 EnergyBalance Simulation::energy() const {
+    double verlet = 0.0, scale = 0.0;
+    return energyParts(verlet, scale);
+}
+
+EnergyBalance Simulation::energyParts(double& verlet, double& scale) const {
     EnergyBalance e = ledger_;
-    e.kinetic = e.elastic = e.sidePath = 0.0;
     const auto& a = automata;
+    const auto& p = pairs;
     const double d = config.referenceSize;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        e.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
-        e.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
+    const bool volumetric = !config.oneDimensional && config.manyBody;
+    std::vector<step::EnergySums>& blocks = work_->energy;
+    double kinetic = 0.0, elastic = 0.0, sidePath = 0.0;
+    verlet = scale = 0.0;
+    const std::size_t na = step::forBlocks(
+        blocks, a.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                s.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
+                s.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
+                s.verlet += a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
+                            a.torque[k] * a.torque[k] * a.invInertia[k];
+                const MaterialModel& m = materials[a.material[k]];
+                s.scale += a.mass[k] * m.c0 * m.c0;
+                // The volumetric part per automaton (2D).
+                if (volumetric) s.elastic += a.volume0[k] * m.response.energy(a.epsV[k]);
+            }
+        });
+    for (std::size_t b = 0; b < na; ++b) {
+        kinetic += blocks[b].kinetic;
+        verlet += blocks[b].verlet;
+        scale += blocks[b].scale;
+        elastic += blocks[b].elastic;
     }
     // Velocity Verlet's kinetic energy at a whole step, with v_(n-1/2) = v_n - dt/2 F_n/m and
     // v_(n+1/2) = v_n + dt/2 F_n/m: (m/2) v_(n-1/2).v_(n+1/2) = (m/2) v_n^2 - dt^2 F_n^2/(8m). For
     // a linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
     // scheme; (m/2) v_n^2 alone oscillates by dt^2 F^2/8m (up to 3e-4 of the energy in the long run
     // of issue 6, bounded, no drift). Prescribed automata (inverse mass 0) have no such term.
-    e.kinetic -= verletKineticTerm();
-    if (config.oneDimensional) {
-        for (std::size_t k = 0; k < pairs.size(); ++k) {
-            const auto& mi = materials[a.material[pairs.i[k]]];
-            const auto& mj = materials[a.material[pairs.j[k]]];
-            const double w =
-                0.5 * (mi.response.energy(pairs.eps[k]) + mj.response.energy(pairs.eps[k]));
-            e.elastic += w * pairs.area[k] * pairs.r0[k];
-        }
-    } else {
-        // Volumetric part per automaton, deviatoric and shear parts per pair side (s^2 + tau^2)/4G
-        // over the side's volume S q0 (the sides of an interior automaton add up to its energy).
-        if (config.manyBody)
-            for (std::size_t k = 0; k < a.size(); ++k)
-                e.elastic += a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
-        // Linked pairs only: an unlinked pair's s and tau are capped by its contact law and do not
-        // measure stored energy.
-        const auto& p = pairs;
-        for (std::size_t k = 0; k < p.size(); ++k) {
-            if (!p.active[k] || p.state[k] != PairState::Linked) continue;
-            const double Gi = materials[a.material[p.i[k]]].shearModulus;
-            const double Gj = materials[a.material[p.j[k]]].shearModulus;
-            e.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
-                                      p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
-            // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of s
-            // on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain) and
-            // that of tau over the arm's change from q0 (docs/physics-notes.md).
-            e.sidePath += p.pathI[k] + p.pathJ[k];
-        }
-        e.elastic += hourglassEnergy() + contactEnergy();
+    verlet *= 0.125 * dt_ * dt_;
+    e.kinetic = kinetic - verlet;
+    const std::size_t np = step::forBlocks(
+        blocks, p.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                if (config.oneDimensional) {
+                    const auto& mi = materials[a.material[p.i[k]]];
+                    const auto& mj = materials[a.material[p.j[k]]];
+                    const double w =
+                        0.5 * (mi.response.energy(p.eps[k]) + mj.response.energy(p.eps[k]));
+                    s.elastic += w * p.area[k] * p.r0[k];
+                    continue;
+                }
+                if (!p.active[k]) continue;
+                if (k >= latticePairs_) { // a contact: what its overlap holds
+                    s.elastic += contactHalfEnergy(k, p.i[k]) + contactHalfEnergy(k, p.j[k]);
+                    continue;
+                }
+                // Deviatoric and shear parts per side of a linked pair, (s^2 + tau^2)/4G over the
+                // side's volume S q0 (the sides of an interior automaton add up to its energy), and
+                // its hourglass part. An unlinked pair's s and tau are capped by its contact law
+                // and do not measure stored energy.
+                if (p.state[k] != PairState::Linked) continue;
+                const double Gi = materials[a.material[p.i[k]]].shearModulus;
+                const double Gj = materials[a.material[p.j[k]]].shearModulus;
+                s.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
+                                          p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
+                s.elastic += hourglassSideEnergy(k);
+                // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of
+                // s on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain)
+                // and that of tau over the arm's change from q0 (docs/physics-notes.md).
+                s.sidePath += p.pathI[k] + p.pathJ[k];
+            }
+        });
+    for (std::size_t b = 0; b < np; ++b) {
+        elastic += blocks[b].elastic;
+        sidePath += blocks[b].sidePath;
     }
+    e.elastic = elastic;
+    e.sidePath = sidePath;
     return e;
 }
 
@@ -103,15 +140,6 @@ void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>&
     }
 }
 
-double Simulation::verletKineticTerm() const {
-    const auto& a = automata;
-    double t = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k)
-        t += a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
-             a.torque[k] * a.torque[k] * a.invInertia[k];
-    return 0.125 * dt_ * dt_ * t;
-}
-
 // Each side's hourglass term hg = h K' r (r the residual of the fit) stores (S q0/2) h K' r^2 =
 // (S q0/2) hg^2/(h K'): for a fixed K' and pair direction the side force is its gradient, so it is
 // elastic energy like the pair springs' (without it the long run of issue 6 lost up to 6e-4 of its
@@ -135,31 +163,13 @@ double Simulation::contactHalfEnergy(std::size_t k, std::int32_t id) const {
     return 0.5 * p.area[k] * p.r0[k] * materials[automata.material[id]].contactEnergy(eps);
 }
 
-double Simulation::contactEnergy() const {
-    const auto& p = pairs;
-    double e = 0.0;
-    for (std::size_t k = latticePairs_; k < p.size(); ++k)
-        if (p.active[k]) e += contactHalfEnergy(k, p.i[k]) + contactHalfEnergy(k, p.j[k]);
-    return e;
-}
-
-double Simulation::hourglassEnergy() const {
-    double e = 0.0;
-    for (std::size_t k = 0; k < latticePairs_; ++k) e += hourglassSideEnergy(k);
-    return e;
-}
-
 void Simulation::checkEnergy() {
-    EnergyBalance e = energy();
+    double verlet = 0.0, scale = 0.0;
+    EnergyBalance e = energyParts(verlet, scale);
     // The blow-up check uses (m/2) v_n^2: the leapfrog form is no energy once dt is past the
     // stability limit (it can turn negative there), which is what this check is for.
-    e.kinetic += verletKineticTerm();
+    e.kinetic += verlet;
     const double input = e.initial + std::max(e.boundaryWork, 0.0);
-    double scale = 0.0;
-    for (std::size_t k = 0; k < automata.size(); ++k) {
-        const double c = materials[automata.material[k]].c0;
-        scale += automata.mass[k] * c * c;
-    }
     const double slack = 1e-9 * scale;
     if (!(e.mechanical() <= config.energyBlowUpFactor * input + slack)) {
         std::int64_t worst = 0;

@@ -182,6 +182,9 @@ struct alignas(64) ForceSums {
     double frictionWork = 0.0;   // J
     std::int64_t broken = 0;     // pairs that broke in this block
 };
+struct alignas(64) EnergySums { // Simulation::energy(), J (scale: sum m c0^2, J)
+    double kinetic = 0.0, verlet = 0.0, elastic = 0.0, sidePath = 0.0, scale = 0.0;
+};
 struct alignas(64) KickSums {
     double edgeWork = 0.0;      // removed at damped and absorbing edges, J
     std::int64_t nonFinite = 0; // automata with a non-finite or runaway velocity
@@ -219,9 +222,10 @@ struct Simulation::Work {
     std::vector<step::ReturnSums> plastic;
     std::vector<step::ForceSums> forces;
     std::vector<step::KickSums> kick;
-    std::vector<double> impedance;      // per material: rho0 c_s, Pa s/m (the slip dashpot)
-    std::vector<double> shear;          // per automaton: its material's G, Pa (the pair passes)
-    std::vector<std::uint8_t> brokeNow; // lattice pairs that broke in this step's force pass
+    std::vector<step::EnergySums> energy; // Simulation::energy(), outside the stages
+    std::vector<double> impedance;        // per material: rho0 c_s, Pa s/m (the slip dashpot)
+    std::vector<double> shear;            // per automaton: its material's G, Pa (the pair passes)
+    std::vector<std::uint8_t> brokeNow;   // lattice pairs that broke in this step's force pass
     // Per lattice pair: its direction in the reference state (from x0, y0), for the reference
     // share of the mean stress in each automaton's stress tensor (step/AutomatonStress.cpp).
     std::vector<double> n0x, n0y;
@@ -239,6 +243,7 @@ struct Simulation::Work {
         plastic.resize(nb);
         forces.resize(nb);
         kick.resize(nb);
+        energy.resize(nb);
     }
 };
 

@@ -202,6 +202,11 @@ void tst_Laws::radialReturnElasticBelowYield() {
     const ReturnResult r = radialReturn(1e9 * (1.0 + 1e-12), 1e9, kG, 0.0);
     QVERIFY(r.yielded);
     QVERIFY(r.factor < 1.0 && r.factor > 1.0 - 1e-11);
+    // No shear stiffness and no hardening (G = H = 0): never returned, nothing infinite.
+    const ReturnResult fluid = radialReturn(2e9, 1e9, 0.0, 0.0);
+    QVERIFY(!fluid.yielded);
+    QCOMPARE(fluid.factor, 1.0);
+    QCOMPARE(fluid.dEpsP, 0.0);
 }
 
 void tst_Laws::radialReturnHardeningConsistency() {

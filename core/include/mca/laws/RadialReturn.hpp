@@ -28,9 +28,13 @@ struct ReturnResult {
     double dEpsP = 0.0;   // increment of the equivalent plastic strain
 };
 
+// A material without shear stiffness or hardening (3G + H = 0, allowed by the scene format) is
+// never returned: its sides carry no deviator (what its automata's tensor holds is the geometric
+// part), and Delta eps_p = (sigma_int - sigma_Y)/(3G + H) would be infinite (`mca bench
+// stability`'s random scene 47 wrote plastic_strain = inf).
 inline ReturnResult radialReturn(double vonMises, double yield, double shearModulus,
                                  double hardening) {
-    if (!(vonMises > yield)) return {};
+    if (!(vonMises > yield) || !(3.0 * shearModulus + hardening > 0.0)) return {};
     return {true, yield / vonMises, (vonMises - yield) / (3.0 * shearModulus + hardening)};
 }
 

@@ -100,10 +100,10 @@ private slots:
 // step tuned at d = 0.5 mm); the largest over seeds 1-3 must be above one automaton (1 mm).
 //
 // At the solver's default time step factor 0.3, not the shipped scene's 0.6: at this d the exit lip
-// is not converged in the time step (over seeds 1-6 it ranged 0-2.0 mm at 0.15, 0-3.8 mm at 0.3,
-// 0.7-6.1 mm at 0.45 and 0-0.56 mm at 0.6; docs/validation.md 5), and this test pins the case it
-// was written for. At d = 0.5 mm both factors form lips (25 mm, seeds 1-5: exit 1.4-2.8 mm at 0.3,
-// 1.2-2.5 mm at 0.6).
+// is not converged in the time step (over seeds 1-6 it ranged 0.05-1.99 mm at 0.15, 0-3.8 mm at
+// 0.3, 0.7-6.1 mm at 0.45 and 0-0.56 mm at 0.6; docs/validation.md 5), and this test pins the case
+// it was written for. At d = 0.5 mm both factors form lips (25 mm, seeds 1-5: exit 1.4-2.8 mm at
+// 0.3, 1.2-2.5 mm at 0.6).
 void tst_Penetration::perforatesAndErodes() {
     auto scene = [](std::uint64_t seed) {
         SceneDesc s = smallPenetration(true, seed);

@@ -30,11 +30,10 @@ const QString kScripts = kSourceDir + QStringLiteral("/tests/results/");
 const QString kPenetration = kSourceDir + QStringLiteral("/resources/scenes/penetration.json");
 const QString kPython = QStringLiteral("/usr/bin/python3"); // Debian's, with h5py
 
-// The coarse penetration (CoarseScenes.hpp) on the command line, frames every microsecond.
-// The coarse penetration, at a quarter of the shipped scene's time step (0.15 of the stable limit
-// against 0.6): about a second of one core here, so that resumeIsBitExact's kill lands well inside
-// the run whatever the machine's speed (at the shipped step it took 0.36 s, and the kill at 0.55 s
-// came after the end).
+// The coarse penetration (CoarseScenes.hpp) on the command line, frames every microsecond, at a
+// quarter of the shipped scene's time step (0.15 of the stable limit against 0.6): about a second
+// of one core here, so that resumeIsBitExact's kill lands well inside the run whatever the
+// machine's speed (at the shipped step it took 0.36 s, and the kill at 0.55 s came after the end).
 QStringList coarse() {
     return {"--set",     "solver.automaton_size=1e-3",
             "--set",     "solver.time_step_factor=0.15",

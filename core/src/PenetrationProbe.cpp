@@ -112,7 +112,6 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
     binMass_.assign(bins, 0.0);
     binLat_.assign(bins, 0.0);
     binCount_.assign(bins, 0);
-    std::vector<int>& binCount = binCount_;
     for (std::size_t k = 0; k < a.size(); ++k) {
         if (!member_[k]) continue;
         const double axial = a.x[k] * ax_ + a.y[k] * ay_;
@@ -120,11 +119,11 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
         const auto b = std::min(bins - 1, static_cast<std::size_t>((axial - amin) / (2.0 * d_)));
         binMass_[b] += a.mass[k];
         binLat_[b] += a.mass[k] * lateral;
-        ++binCount[b];
+        ++binCount_[b];
     }
     double lo = 1e300, hi = -1e300;
     for (std::size_t b = 0; b < bins; ++b) {
-        if (binCount[b] < 4) continue;
+        if (binCount_[b] < 4) continue;
         const double c = binLat_[b] / binMass_[b];
         lo = std::min(lo, c);
         hi = std::max(hi, c);

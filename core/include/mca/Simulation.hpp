@@ -212,7 +212,9 @@ public:
     bool stopped() const { return instability_.has_value(); }
     const std::optional<Instability>& instability() const { return instability_; }
 
-    // Kinetic and elastic energy now, with the running dissipation and boundary work.
+    // Kinetic and elastic energy now, with the running dissipation and boundary work. On the
+    // solver's threads, with the step's block scratch: like step(), not to be called from two
+    // threads at once on one Simulation.
     EnergyBalance energy() const;
     // Number of automata that have entered the capped branch of the shock adiabat at least once.
     std::int64_t cappedAutomata() const { return cappedCount_; }

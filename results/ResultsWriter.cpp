@@ -28,6 +28,14 @@ namespace {
 
 constexpr const char* kParticles = "particles/automata";
 constexpr int kDeflate = 4;
+// A frame's fields are stored as they are, except those that compress well: shuffle + deflate of
+// the shipped penetration's last frame kept 70-81 % of position, velocity, pressure, von Mises and
+// plastic strain (float32 of the full state compresses little) at 13 ms a frame on the writer
+// thread, which takes that time from the solver's threads on a machine without a free core
+// (docs/performance.md "Session 10"); damage kept 8 % at 0.2 ms.
+int frameDeflate(const std::string& field) {
+    return field == "damage" ? 1 : 0;
+}
 
 std::string utcNow() {
     const std::time_t t = std::time(nullptr);
@@ -210,7 +218,8 @@ void ResultsWriter::begin(RunStatic st) {
             const std::string g = std::string(kParticles) + "/" + ff.name;
             std::vector<hsize_t> tail{n};
             if (ff.components > 1) tail.push_back(static_cast<hsize_t>(ff.components));
-            h5::Id v = h5::createRows(root, g + "/value", H5T_IEEE_F32LE, tail, 1, kDeflate);
+            h5::Id v =
+                h5::createRows(root, g + "/value", H5T_IEEE_F32LE, tail, 1, frameDeflate(ff.name));
             h5::writeAttribute(v, "unit", ff.unit);
             names.push_back(ff.name);
             if (ff.name == "position") {

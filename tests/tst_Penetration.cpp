@@ -9,6 +9,7 @@
 #include "mca/SceneIO.hpp"
 
 #include <QtTest>
+#include <omp.h>
 
 #include <map>
 
@@ -87,6 +88,7 @@ private slots:
     void correlatedScatterIsOneField();
     void spacedArmourAndObliquity();
     void absorbingEdgesReflectLess();
+    void energiesByBodyAddUp();
     void dampedEdgesAtARate();
     void stopsWhenDecided();
     void summaryHasTateEstimate();
@@ -352,6 +354,60 @@ void tst_Penetration::absorbingEdgesReflectLess() {
           freeEdges, e0Free, absorbing, e0Abs);
     QVERIFY(freeEdges > 0.8 * e0Free);
     QVERIFY(absorbing < 0.5 * e0Abs);
+}
+
+// The history's per-body energies come from the same blocked pass as the totals
+// (Simulation::energy(&bodies)): over the bodies they add up to the kinetic and the stored energy,
+// the rod's kinetic energy is Verlet's (m/2) v^2 + (J/2) omega^2 - dt^2/8 F^2/m of its automata,
+// recomputed here, and the split does not depend on the thread count. Mid-penetration of the
+// coarse scene, with broken pairs and contacts between the bodies.
+void tst_Penetration::energiesByBodyAddUp() {
+    SceneDesc s = smallPenetration(true, 1);
+    auto sim = buildSimulation(s);
+    while (sim->time() < 6e-6 && !sim->stopped()) sim->step();
+    QVERIFY(!sim->stopped());
+    QVERIFY(sim->contactPairs() > 0 && sim->brokenPairs() > 0);
+    BodyEnergies b;
+    const EnergyBalance e = sim->energy(&b);
+    QCOMPARE(b.kinetic.size(), sim->bodyNames.size());
+    double kinetic = 0.0, stored = 0.0;
+    for (std::size_t k = 0; k < b.kinetic.size(); ++k) {
+        kinetic += b.kinetic[k];
+        stored += b.elastic[k];
+    }
+    const double total = e.mechanical();
+    QVERIFY2(std::abs(kinetic - e.kinetic) <= 1e-12 * total,
+             qPrintable(QString("kinetic %1 against %2").arg(kinetic).arg(e.kinetic)));
+    QVERIFY2(std::abs(stored - (e.elastic + e.sidePath)) <= 1e-12 * total,
+             qPrintable(QString("stored %1 against %2").arg(stored).arg(e.elastic + e.sidePath)));
+    // The rod's kinetic energy from its automata.
+    const auto& a = sim->automata;
+    const std::uint16_t rod = static_cast<std::uint16_t>(s.penetration.plates.size());
+    const double d = s.solver.automatonSize, dt = sim->dt();
+    double rodKinetic = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a.body[k] != rod) continue;
+        rodKinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]) +
+                      0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k] -
+                      dt * dt / 8.0 *
+                          (a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
+                           a.torque[k] * a.torque[k] * a.invInertia[k]);
+    }
+    QVERIFY2(std::abs(b.kinetic[rod] - rodKinetic) <= 1e-12 * rodKinetic,
+             qPrintable(QString("rod %1 against %2").arg(b.kinetic[rod]).arg(rodKinetic)));
+    QVERIFY(b.elastic[rod] > 0.0 && b.elastic[0] > 0.0);
+    // The same bits on 1 and 3 threads.
+    const int threads = omp_get_max_threads();
+    BodyEnergies one, three;
+    omp_set_num_threads(1);
+    sim->energy(&one);
+    omp_set_num_threads(3);
+    sim->energy(&three);
+    omp_set_num_threads(threads);
+    for (std::size_t k = 0; k < b.kinetic.size(); ++k) {
+        QCOMPARE(std::memcmp(&one.kinetic[k], &three.kinetic[k], sizeof(double)), 0);
+        QCOMPARE(std::memcmp(&one.elastic[k], &three.elastic[k], sizeof(double)), 0);
+    }
 }
 
 // Issue 15, defect 5: the damped edge removes V_x at a rate per second, not a share per step, so

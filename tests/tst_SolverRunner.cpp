@@ -377,7 +377,9 @@ void tst_SolverRunner::seriesColumnsMatchTheBatchHistory() {
     for (const std::string& c : sampler.columns()) columns << QString::fromStdString(c);
     QCOMPARE(columns.join(','), header);
     std::vector<double> row;
-    sampler.sample(*sim, sim->energy(), row);
+    BodyEnergies bodies;
+    const EnergyBalance e = sim->energy(&bodies);
+    sampler.sample(*sim, e, bodies, row);
     QCOMPARE(static_cast<qsizetype>(row.size()), first.size());
     for (std::size_t c = 0; c < row.size(); ++c) {
         const double batch = first[static_cast<qsizetype>(c)].toDouble();

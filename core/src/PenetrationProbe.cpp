@@ -58,29 +58,54 @@ PenetrationProbe::PlateMotion PenetrationProbe::plateMotion(const Simulation& si
             (lastMass > 0.0 ? lastY / lastMass : 0.0) - lastPlateY0_};
 }
 
+const PenetrationProbe::BodySpan& PenetrationProbe::span(const Simulation& sim, std::uint16_t b) {
+    if (spans_.size() <= b) spans_.resize(b + 1u);
+    BodySpan& s = spans_[b];
+    if (s.found) return s;
+    s.found = true;
+    const auto& a = sim.automata;
+    const auto& p = sim.pairs;
+    s.begin = a.size();
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a.body[k] != b) continue;
+        s.begin = std::min(s.begin, k);
+        s.end = k + 1;
+    }
+    if (s.end == 0) s.begin = 0;
+    const std::size_t lattice = p.size() - sim.contactPairs();
+    for (std::size_t k = 0; k < lattice; ++k)
+        if (a.body[p.i[k]] == b && a.body[p.j[k]] == b)
+            s.pairs.push_back(static_cast<std::int32_t>(k));
+    return s;
+}
+
 std::size_t PenetrationProbe::largestFragment(const Simulation& sim, std::uint16_t b) {
     const auto& a = sim.automata;
     const auto& p = sim.pairs;
-    const std::size_t n = a.size();
-    for (std::size_t k = 0; k < n; ++k) parent_[k] = static_cast<std::int32_t>(k);
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (p.state[k] != PairState::Linked) continue;
-        const std::int32_t i = p.i[k], j = p.j[k];
-        if (a.body[i] != b || a.body[j] != b) continue;
-        const std::int32_t ri = findRoot(parent_, i), rj = findRoot(parent_, j);
+    const BodySpan& s = span(sim, b);
+    std::fill(member_.begin() + static_cast<std::ptrdiff_t>(memberBegin_),
+              member_.begin() + static_cast<std::ptrdiff_t>(memberEnd_), 0);
+    memberBegin_ = s.begin;
+    memberEnd_ = s.end;
+    for (std::size_t k = s.begin; k < s.end; ++k) parent_[k] = static_cast<std::int32_t>(k);
+    for (const std::int32_t q : s.pairs) {
+        if (p.state[q] != PairState::Linked) continue;
+        const std::int32_t ri = findRoot(parent_, p.i[q]), rj = findRoot(parent_, p.j[q]);
         if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);
     }
     // Members per root, in scratch kept between calls (the decision looks every microsecond).
     std::vector<std::int32_t>& count = count_;
-    count.assign(n, 0);
+    count.resize(a.size());
+    std::fill(count.begin() + static_cast<std::ptrdiff_t>(s.begin),
+              count.begin() + static_cast<std::ptrdiff_t>(s.end), 0);
     std::int32_t best = -1;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = s.begin; k < s.end; ++k) {
         if (a.body[k] != b) continue;
         const std::int32_t r = findRoot(parent_, static_cast<std::int32_t>(k));
         if (++count[r] > (best < 0 ? 0 : count[best])) best = r;
     }
     std::size_t members = 0;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = s.begin; k < s.end; ++k) {
         member_[k] =
             a.body[k] == b && best >= 0 && findRoot(parent_, static_cast<std::int32_t>(k)) == best;
         members += member_[k];
@@ -94,7 +119,7 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
     if (s.automata == 0) return s;
     const auto& a = sim.automata;
     double mass = 0.0, momentum = 0.0, amin = 1e300, amax = -1e300;
-    for (std::size_t k = 0; k < a.size(); ++k) {
+    for (std::size_t k = memberBegin_; k < memberEnd_; ++k) {
         if (!member_[k]) continue;
         mass += a.mass[k];
         momentum += a.mass[k] * (a.vx[k] * ax_ + a.vy[k] * ay_);
@@ -112,7 +137,7 @@ RodState PenetrationProbe::rodState(const Simulation& sim) {
     binMass_.assign(bins, 0.0);
     binLat_.assign(bins, 0.0);
     binCount_.assign(bins, 0);
-    for (std::size_t k = 0; k < a.size(); ++k) {
+    for (std::size_t k = memberBegin_; k < memberEnd_; ++k) {
         if (!member_[k]) continue;
         const double axial = a.x[k] * ax_ + a.y[k] * ay_;
         const double lateral = a.x[k] * -ay_ + a.y[k] * ax_;
@@ -142,7 +167,10 @@ std::string PenetrationProbe::outcome(const Simulation& sim) {
 }
 
 void PenetrationProbe::record(const Simulation& sim) {
-    const RodState r = rodState(sim);
+    record(rodState(sim));
+}
+
+void PenetrationProbe::record(const RodState& r) {
     maxDeflection_ = std::max(maxDeflection_, r.deflection);
     if (r.depth <= top_ - bottom_)
         maxDeflectionInPlate_ = std::max(maxDeflectionInPlate_, r.deflection);
@@ -162,7 +190,7 @@ PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
     // nose below it while still moving.
     const auto& a = sim.automata;
     double noseY = 1e300;
-    for (std::size_t k = 0; k < a.size(); ++k)
+    for (std::size_t k = memberBegin_; k < memberEnd_; ++k)
         if (member_[k]) noseY = std::min(noseY, a.y[k] - 0.5 * d_);
     const PlateMotion plates = plateMotion(sim);
     m.plateVelocity = plates.velocity;
@@ -172,10 +200,10 @@ PenetrationMeasures PenetrationProbe::finish(const Simulation& sim) {
          (noseY < bottom_ + plates.shift && m.final.velocity - plates.velocity > kAtRest * u0_));
     // Lips of the first and the last plate, from their largest linked fragments.
     largestFragment(sim, 0);
-    for (std::size_t k = 0; k < a.size(); ++k)
+    for (std::size_t k = memberBegin_; k < memberEnd_; ++k)
         if (member_[k]) m.entryLipHeight = std::max(m.entryLipHeight, a.y[k] + 0.5 * d_ - top_);
     largestFragment(sim, static_cast<std::uint16_t>(plates_ - 1));
-    for (std::size_t k = 0; k < a.size(); ++k)
+    for (std::size_t k = memberBegin_; k < memberEnd_; ++k)
         if (member_[k]) m.exitLipHeight = std::max(m.exitLipHeight, bottom_ - (a.y[k] - 0.5 * d_));
     return m;
 }

@@ -183,9 +183,9 @@ public:
     bool historyRow(const Simulation& sim) {
         if (lastRowStep_ == sim.steps()) return false;
         lastRowStep_ = sim.steps();
-        lastEnergy_ = sim.energy();
+        lastEnergy_ = sim.energy(&bodies_);
         row_.clear();
-        series_.sample(sim, lastEnergy_, row_);
+        series_.sample(sim, lastEnergy_, bodies_, row_);
         if (!history_.isOpen()) return false;
         series_.writeRow(history_.get(), row_.data());
         std::fputc('\n', history_.get());
@@ -242,6 +242,7 @@ private:
     std::vector<double> row_;
     std::int64_t lastRowStep_ = -1;
     EnergyBalance lastEnergy_;
+    BodyEnergies bodies_; // the row's energies per body (scratch kept between rows)
     std::vector<double> profileTimes_;
     std::size_t nextProfile_ = 0;
 };

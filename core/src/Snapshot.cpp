@@ -217,11 +217,11 @@ SeriesSampler::SeriesSampler(const SceneDesc& scene, const Simulation& sim,
 SeriesSampler::~SeriesSampler() = default;
 
 void SeriesSampler::sample(const Simulation& sim, const EnergyBalance& e,
-                           std::vector<double>& values) {
+                           const BodyEnergies& bodies, std::vector<double>& values) {
     values.push_back(sim.time());
     values.push_back(static_cast<double>(sim.steps()));
     values.push_back(sim.dt());
-    recorder_->sample(sim, values);
+    recorder_->sample(sim, bodies, values);
     values.insert(values.end(), {e.kinetic, e.elastic + e.sidePath, e.dissipated(), e.boundaryWork,
                                  e.relativeError(), static_cast<double>(sim.cappedAutomata())});
 }

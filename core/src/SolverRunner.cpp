@@ -129,7 +129,8 @@ void SolverRunner::setState(RunState s) {
 void SolverRunner::sampleSeries(const Simulation& sim) {
     if (sim.steps() == lastSeriesStep_) return;
     lastSeriesStep_ = sim.steps();
-    sampler_->sample(sim, sim.energy(), pendingSeries_);
+    const EnergyBalance e = sim.energy(&bodies_);
+    sampler_->sample(sim, e, bodies_, pendingSeries_);
     nextSeriesTime_ = sim.time() + seriesInterval_;
 }
 

@@ -57,8 +57,10 @@ public:
     PenetrationProbe(const SceneDesc& scene, const Simulation& sim);
 
     RodState rodState(const Simulation& sim);
-    // Updates the running maximum of the deflection; call at every output step.
+    // Updates the running maximum of the deflection; call at every output step (`r`: the
+    // rodState() of the state now, where the caller has it).
     void record(const Simulation& sim);
+    void record(const RodState& r);
     PenetrationMeasures finish(const Simulation& sim);
     // The run's outcome once it is decided, in the frame of the plates (a free plate is pushed
     // along: a 40 mm plate that stops the shipped rod moves off at about a quarter of its
@@ -76,7 +78,17 @@ public:
 
 private:
     // Largest linked fragment of body `b`: marks members in `member_` (1) and returns the count.
+    // Only member_[memberBegin_, memberEnd_) can be 1.
     std::size_t largestFragment(const Simulation& sim, std::uint16_t b);
+    // A body's automata (their index range: a body is built as one block of automata) and its
+    // lattice pairs (a contact is never linked), found at its first use: a history row then walks
+    // the rod's and not the whole state.
+    struct BodySpan {
+        bool found = false;
+        std::size_t begin = 0, end = 0;
+        std::vector<std::int32_t> pairs;
+    };
+    const BodySpan& span(const Simulation& sim, std::uint16_t b);
     // The plates' mean velocity along the axis and the last plate's mean displacement along y.
     struct PlateMotion {
         double velocity = 0.0, shift = 0.0;
@@ -95,6 +107,8 @@ private:
     double maxDeflection_ = 0.0, maxDeflectionInPlate_ = 0.0;
     std::vector<std::int32_t> parent_, count_;
     std::vector<std::uint8_t> member_;
+    std::size_t memberBegin_ = 0, memberEnd_ = 0;
+    std::vector<BodySpan> spans_;
     std::vector<double> binMass_, binLat_;
     std::vector<int> binCount_;
 };

@@ -25,6 +25,7 @@
 
 namespace mca {
 
+struct BodyEnergies;
 class Simulation;
 class StateArchive;
 namespace schema {
@@ -49,9 +50,11 @@ public:
     virtual ~SceneRecorder() = default;
     // The scene's own columns (between time_s, step, dt_s and the energy columns).
     virtual std::vector<SeriesColumn> columns() const = 0;
-    // Appends one value per column of columns(), from the state now. Not const: a probe may keep
-    // running maxima (the penetration's deflection) sampled at every row.
-    virtual void sample(const Simulation& sim, std::vector<double>& row) = 0;
+    // Appends one value per column of columns(), from the state now (`bodies`: its energies per
+    // body, sim.energy(&bodies)). Not const: a probe may keep running maxima (the penetration's
+    // deflection) sampled at every row.
+    virtual void sample(const Simulation& sim, const BodyEnergies& bodies,
+                        std::vector<double>& row) = 0;
     // After every step of a batch run (the chain's arrival times, the specimen's peak stress).
     virtual void everyStep(const Simulation&) {}
     // Why the run may end before solver.end_time (its outcome is decided: "perforated",

@@ -93,6 +93,13 @@ struct EnergyBalance {
     // (E_mech + dissipated - E0 - W_b) / max(E0, |W_b|): 0 for a perfect integrator.
     double relativeError() const;
 };
+// The energy of the state per body (Automata::body), J: kinetic is Verlet's (as
+// EnergyBalance::kinetic), elastic all that is stored (the volumes, the sides of linked pairs with
+// their path shares and hourglass terms, and each side's half of a contact). Over the bodies they
+// add up to EnergyBalance::kinetic and elastic + sidePath, to round-off.
+struct BodyEnergies {
+    std::vector<double> kinetic, elastic;
+};
 // Every category of the balance, saved into or loaded from a checkpoint (SimulationState.cpp).
 void visitEnergyBalance(StateArchive& ar, EnergyBalance& e);
 
@@ -178,8 +185,7 @@ public:
     // Whether the step needs the homogenised deviator: the radial return, or the Drucker-Prager
     // fracture criterion (which reads the von Mises stress).
     bool needsDeviator() const;
-    // Kinetic and elastic energy per body (indexed by Automata::body), J; pair sides count for the
-    // body of their automaton.
+    // Kinetic and elastic energy per body (indexed by Automata::body), J: energy(&bodies).
     void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;
     // Number of linked pairs switched to unlinked so far.
     std::int64_t brokenPairs() const { return brokenPairs_; }
@@ -214,8 +220,9 @@ public:
 
     // Kinetic and elastic energy now, with the running dissipation and boundary work. On the
     // solver's threads, with the step's block scratch: like step(), not to be called from two
-    // threads at once on one Simulation.
-    EnergyBalance energy() const;
+    // threads at once on one Simulation. With `bodies`, the same pass also splits the kinetic and
+    // the stored energy per body (indexed by Automata::body).
+    EnergyBalance energy(BodyEnergies* bodies = nullptr) const;
     // Number of automata that have entered the capped branch of the shock adiabat at least once.
     std::int64_t cappedAutomata() const { return cappedCount_; }
     // The first capped-branch entry as a message ("" while none), for the one warning of a run.
@@ -253,7 +260,7 @@ private:
     void checkEnergy(); // the blow-up check of the total energy, every dtUpdateInterval steps
     double drivenPower() const; // power done on the system by the driven automata, W
     // energy(), with Verlet's kinetic term dt^2/8 sum F^2/m (+ torques) and sum m c0^2, J.
-    EnergyBalance energyParts(double& verlet, double& scale) const;
+    EnergyBalance energyParts(double& verlet, double& scale, BodyEnergies* bodies = nullptr) const;
     // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
     double hourglassSideEnergy(std::size_t k) const;
     double contactHalfEnergy(std::size_t k,

@@ -32,6 +32,7 @@
 namespace mca {
 
 class Simulation;
+struct BodyEnergies;
 struct EnergyBalance;
 struct SceneDesc;
 
@@ -175,10 +176,11 @@ public:
     SeriesSampler& operator=(const SeriesSampler&) = delete;
 
     const std::vector<std::string>& columns() const { return columns_; }
-    // Appends one row (columns().size() values) to `values`; `energy` is sim.energy(), which the
-    // caller has already computed (it costs about as much as the rest of the row). Not const: the
-    // rod's measures keep a running maximum and scratch space.
-    void sample(const Simulation& sim, const EnergyBalance& energy, std::vector<double>& values);
+    // Appends one row (columns().size() values) to `values`; `energy` and `bodies` are
+    // sim.energy(&bodies), which the caller has already computed (it costs about as much as the
+    // rest of the row). Not const: the rod's measures keep a running maximum and scratch space.
+    void sample(const Simulation& sim, const EnergyBalance& energy, const BodyEnergies& bodies,
+                std::vector<double>& values);
     // history.csv's header line and one row of it (`row`: columns().size() values), each value
     // in its column's format, without the newline.
     std::string header() const;

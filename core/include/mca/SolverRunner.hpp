@@ -23,6 +23,7 @@
 #pragma once
 
 #include "mca/SceneDesc.hpp"
+#include "mca/Simulation.hpp"
 #include "mca/Snapshot.hpp"
 
 #include <array>
@@ -42,13 +43,13 @@ namespace mca {
 class Simulation;
 
 struct RunnerOptions {
-    int publishEverySteps = 0;                // publish every k steps; 0 = by wall time only
-    double publishInterval = 1.0 / 30.0;      // s of wall time between snapshots; <= 0 = off
-    FieldMask fields = FieldMask::all();      // fields copied into each snapshot
+    int publishEverySteps = 0;           // publish every k steps; 0 = by wall time only
+    double publishInterval = 1.0 / 30.0; // s of wall time between snapshots; <= 0 = off
+    FieldMask fields = FieldMask::all(); // fields copied into each snapshot
     // Simulated time between rows of the time series, s. Negative (the default): the scene's
     // output.history_interval, but at most kDefaultSeriesRows rows over the run; 0: every step.
     double seriesInterval = -1.0;
-    bool startPaused = false;                 // build, publish t = 0, then wait for resume/step
+    bool startPaused = false; // build, publish t = 0, then wait for resume/step
     double pauseAtTime = std::numeric_limits<double>::infinity(); // s; pause once time >= this
     // Nice value of the solver thread (Linux, 0..19; 0 leaves it alone). A GUI on few cores
     // raises it so that its own thread (and the X server and llvmpipe) get the CPU when they need
@@ -74,11 +75,11 @@ public:
     // run has ended are ignored.
     void pause();
     void resume();
-    void stepOnce();                // one step, then paused (pauses first if running)
-    void stop();                    // ends the run (RunState::Stopped) before its end time
+    void stepOnce(); // one step, then paused (pauses first if running)
+    void stop();     // ends the run (RunState::Stopped) before its end time
     void setPublishCadence(int everySteps, double intervalSeconds);
     void setFieldMask(FieldMask mask); // publishes at once when paused, so the view can update
-    void pauseAt(double time);      // pause as soon as the simulated time reaches `time`, s
+    void pauseAt(double time);         // pause as soon as the simulated time reaches `time`, s
 
     // Reader side (one thread). takeNewest() swaps in the newest published snapshot and returns
     // true if there was one newer than the last taken; snapshot() is the one taken last (a default
@@ -90,8 +91,7 @@ public:
     // Convenience for readers that have nothing else to do (tests, the offscreen exporter): takes
     // snapshots until `done` returns true for one, sleeping briefly between polls, or until the
     // timeout. Returns whether `done` became true. The GUI never calls this.
-    template <typename Pred>
-    bool waitFor(Pred done, std::chrono::milliseconds timeout) {
+    template <typename Pred> bool waitFor(Pred done, std::chrono::milliseconds timeout) {
         const auto until = std::chrono::steady_clock::now() + timeout;
         for (;;) {
             takeNewest();
@@ -138,18 +138,19 @@ private:
     // Solver-thread state.
     RunState state_ = RunState::Starting;
     std::string message_;
-    int pendingSteps_ = 0;       // single steps still to do before pausing
-    bool announce_ = false;      // a state change not yet published
+    int pendingSteps_ = 0;  // single steps still to do before pausing
+    bool announce_ = false; // a state change not yet published
     double seriesInterval_ = 0.0;
     double nextSeriesTime_ = 0.0;
     std::int64_t lastSeriesStep_ = -1;
     std::unique_ptr<SeriesSampler> sampler_;
     std::vector<std::string> seriesColumns_;
     std::vector<double> pendingSeries_; // rows not yet known to be delivered, row-major
+    BodyEnergies bodies_;               // a series row's energies per body (scratch)
     std::int64_t pendingFirstRow_ = 0;  // run-wide number of pendingSeries_'s first row
     std::int64_t deliveredEnd_ = 0;     // rows below this were in the last published snapshot
     std::int64_t serial_ = 0;
-    double wallSeconds_ = 0.0;          // running time before the current running stretch
+    double wallSeconds_ = 0.0; // running time before the current running stretch
     std::chrono::steady_clock::time_point runningSince_;
     std::chrono::steady_clock::time_point lastPublish_;
     int stepsSincePublish_ = 0;

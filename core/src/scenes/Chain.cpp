@@ -116,7 +116,7 @@ public:
     std::vector<SeriesColumn> columns() const override {
         return {{"driven_end_compressive_stress_Pa"}, {"deformation"}, {"chain_length_m"}};
     }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
+    void sample(const Simulation& sim, const BodyEnergies&, std::vector<double>& v) override {
         const double length = sim.automata.x.back() - sim.automata.x.front();
         v.insert(v.end(),
                  {ChainProbe::drivenEndStress(sim), (length0_ - length) / length0_, length});

@@ -143,7 +143,7 @@ public:
         for (std::size_t k : driven_) f += shear_ ? -sim.automata.fx[k] : sim.automata.fy[k];
         return f / width_;
     }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
+    void sample(const Simulation& sim, const BodyEnergies&, std::vector<double>& v) override {
         v.push_back(stress(sim));
         const std::size_t k = driven_.empty() ? 0 : driven_.front();
         const double disp = shear_ ? sim.automata.x[k] - x0_ : y0_ - sim.automata.y[k];

@@ -224,19 +224,20 @@ public:
                 {"rod_kinetic_energy_J"},   {"rod_elastic_energy_J"},
                 {"plate_kinetic_energy_J"}, {"plate_elastic_energy_J"}};
     }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
+    void sample(const Simulation& sim, const BodyEnergies& bodies,
+                std::vector<double>& v) override {
         const RodState r = probe_.rodState(sim);
-        probe_.record(sim);
-        sim.energyByBody(ke_, el_);
+        probe_.record(r);
         double plateKe = 0.0, plateEl = 0.0;
         for (std::size_t b = 0; b < probe_.rodBody(); ++b) {
-            plateKe += ke_[b];
-            plateEl += el_[b];
+            plateKe += bodies.kinetic[b];
+            plateEl += bodies.elastic[b];
         }
         v.insert(v.end(),
                  {r.velocity, r.length, r.depth, r.deflection,
                   static_cast<double>(sim.brokenPairs()), static_cast<double>(sim.contactPairs()),
-                  ke_[probe_.rodBody()], el_[probe_.rodBody()], plateKe, plateEl});
+                  bodies.kinetic[probe_.rodBody()], bodies.elastic[probe_.rodBody()], plateKe,
+                  plateEl});
     }
     // The outcome, looked at every kDecisionInterval of simulated time (the same steps whatever
     // is written or shown).
@@ -295,7 +296,6 @@ private:
     bool decide_;
     double nextDecision_ = kDecisionInterval;
     std::string outcome_;
-    std::vector<double> ke_, el_;
     tate::SceneEstimate tate_;
     std::string tateError_;
 };

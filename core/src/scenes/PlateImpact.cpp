@@ -145,7 +145,7 @@ public:
         for (std::size_t k : surface_) v -= sim.automata.vy[k];
         return surface_.empty() ? 0.0 : v / static_cast<double>(surface_.size());
     }
-    void sample(const Simulation& sim, std::vector<double>& v) override {
+    void sample(const Simulation& sim, const BodyEnergies&, std::vector<double>& v) override {
         v.push_back(freeSurfaceVelocity(sim));
         v.push_back(static_cast<double>(sim.brokenPairs()));
     }

@@ -22,34 +22,68 @@ double Simulation::drivenPower() const {
 // One pass over the automata and one over the pairs, in blocks on the solver's threads, each
 // block's sums added in block order (so the bits do not depend on the thread count). Called for
 // every history row and by the blow-up check every dtUpdateInterval steps: done serially it cost
-// about as much as a third of a step.
-EnergyBalance Simulation::energy() const {
+// about as much as a third of a step. With `bodies` the same passes split the sums per body as
+// well (the penetration's history columns), into per-block slots of Work::energyBodies.
+EnergyBalance Simulation::energy(BodyEnergies* bodies) const {
     double verlet = 0.0, scale = 0.0;
-    return energyParts(verlet, scale);
+    return energyParts(verlet, scale, bodies);
 }
 
-EnergyBalance Simulation::energyParts(double& verlet, double& scale) const {
+void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const {
+    BodyEnergies b;
+    energy(&b);
+    kinetic = std::move(b.kinetic);
+    elastic = std::move(b.elastic);
+}
+
+EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergies* bodies) const {
     EnergyBalance e = ledger_;
     const auto& a = automata;
     const auto& p = pairs;
     const double d = config.referenceSize;
     const bool volumetric = !config.oneDimensional && config.manyBody;
     std::vector<step::EnergySums>& blocks = work_->energy;
+    // Per block and body: kinetic, Verlet's term, stored energy (3 x nBodies doubles a block).
+    const std::size_t nBodies = bodies ? std::max<std::size_t>(1, bodyNames.size()) : 0;
+    const std::size_t slot = 3 * nBodies;
+    if (bodies) {
+        const std::size_t nb = (std::max(a.size(), p.size()) + step::kBlock - 1) / step::kBlock;
+        if (work_->energyBodies.size() < nb * slot) work_->energyBodies.resize(nb * slot);
+    }
+    double* const perBody = work_->energyBodies.data();
     double kinetic = 0.0, elastic = 0.0, sidePath = 0.0;
     verlet = scale = 0.0;
-    const std::size_t na = step::forBlocks(
-        blocks, a.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k < end; ++k) {
-                s.kinetic += 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
-                s.kinetic += 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k]; // J = m d^2/8
-                s.verlet += a.fx[k] * a.fx[k] * a.invMassX[k] + a.fy[k] * a.fy[k] * a.invMassY[k] +
-                            a.torque[k] * a.torque[k] * a.invInertia[k];
-                const MaterialModel& m = materials[a.material[k]];
-                s.scale += a.mass[k] * m.c0 * m.c0;
-                // The volumetric part per automaton (2D).
-                if (volumetric) s.elastic += a.volume0[k] * m.response.energy(a.epsV[k]);
-            }
-        });
+    auto automataPass = [&](auto withBodies) {
+        return step::forBlocks(
+            blocks, a.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
+                double* const mine = withBodies ? perBody + begin / step::kBlock * slot : nullptr;
+                if (withBodies) std::fill(mine, mine + slot, 0.0);
+                for (std::size_t k = begin; k < end; ++k) {
+                    const double kin = 0.5 * a.mass[k] * (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k]);
+                    const double rot = 0.5 * a.mass[k] * d * d / 8.0 * a.omega[k] * a.omega[k];
+                    const double ver = a.fx[k] * a.fx[k] * a.invMassX[k] +
+                                       a.fy[k] * a.fy[k] * a.invMassY[k] +
+                                       a.torque[k] * a.torque[k] * a.invInertia[k];
+                    s.kinetic += kin; // J = m d^2/8
+                    s.kinetic += rot;
+                    s.verlet += ver;
+                    const MaterialModel& m = materials[a.material[k]];
+                    s.scale += a.mass[k] * m.c0 * m.c0;
+                    // The volumetric part per automaton (2D).
+                    const double vol =
+                        volumetric ? a.volume0[k] * m.response.energy(a.epsV[k]) : 0.0;
+                    if (volumetric) s.elastic += vol;
+                    if constexpr (decltype(withBodies)::value) {
+                        const std::size_t b = a.body[k];
+                        mine[b] += kin + rot;
+                        mine[nBodies + b] += ver;
+                        mine[2 * nBodies + b] += vol;
+                    }
+                }
+            });
+    };
+    const std::size_t na =
+        bodies ? automataPass(std::true_type{}) : automataPass(std::false_type{});
     for (std::size_t b = 0; b < na; ++b) {
         kinetic += blocks[b].kinetic;
         verlet += blocks[b].verlet;
@@ -61,83 +95,80 @@ EnergyBalance Simulation::energyParts(double& verlet, double& scale) const {
     // a linear elastic system this form, plus the stored energy at x_n, is exactly conserved by the
     // scheme; (m/2) v_n^2 alone oscillates by dt^2 F^2/8m (up to 3e-4 of the energy in the long run
     // of issue 6, bounded, no drift). Prescribed automata (inverse mass 0) have no such term.
-    verlet *= 0.125 * dt_ * dt_;
+    const double verletFactor = 0.125 * dt_ * dt_;
+    verlet *= verletFactor;
     e.kinetic = kinetic - verlet;
-    const std::size_t np = step::forBlocks(
-        blocks, p.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k < end; ++k) {
-                if (config.oneDimensional) {
-                    const auto& mi = materials[a.material[p.i[k]]];
-                    const auto& mj = materials[a.material[p.j[k]]];
-                    const double w =
-                        0.5 * (mi.response.energy(p.eps[k]) + mj.response.energy(p.eps[k]));
-                    s.elastic += w * p.area[k] * p.r0[k];
-                    continue;
-                }
-                if (!p.active[k]) continue;
-                if (k >= latticePairs_) { // a contact: what its overlap holds
-                    s.elastic += contactHalfEnergy(k, p.i[k]) + contactHalfEnergy(k, p.j[k]);
-                    continue;
-                }
-                // Deviatoric and shear parts per side of a linked pair, (s^2 + tau^2)/4G over the
-                // side's volume S q0 (the sides of an interior automaton add up to its energy), and
-                // its hourglass part. An unlinked pair's s and tau are capped by its contact law
-                // and do not measure stored energy.
-                if (p.state[k] != PairState::Linked) continue;
-                const double Gi = materials[a.material[p.i[k]]].shearModulus;
-                const double Gj = materials[a.material[p.j[k]]].shearModulus;
-                s.elastic += p.area[k] * (p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) +
-                                          p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj));
-                s.elastic += hourglassSideEnergy(k);
-                // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that of
-                // s on the -eps_v/3 part of its strain (the out-of-plane deviator of plane strain)
-                // and that of tau over the arm's change from q0 (docs/physics-notes.md).
-                s.sidePath += p.pathI[k] + p.pathJ[k];
+    if (bodies) {
+        bodies->kinetic.assign(nBodies, 0.0);
+        bodies->elastic.assign(nBodies, 0.0);
+        for (std::size_t blk = 0; blk < na; ++blk)
+            for (std::size_t b = 0; b < nBodies; ++b) {
+                const double* const mine = perBody + blk * slot;
+                bodies->kinetic[b] += mine[b] - verletFactor * mine[nBodies + b];
+                bodies->elastic[b] += mine[2 * nBodies + b];
             }
-        });
+    }
+    auto pairsPass = [&](auto withBodies) {
+        return step::forBlocks(
+            blocks, p.size(), [&](step::EnergySums& s, std::size_t begin, std::size_t end) {
+                double* const mine = withBodies ? perBody + begin / step::kBlock * slot : nullptr;
+                if (withBodies) std::fill(mine, mine + nBodies, 0.0);
+                // Each side's share to its automaton's body.
+                auto book = [&]([[maybe_unused]] std::int32_t id, [[maybe_unused]] double w) {
+                    if constexpr (decltype(withBodies)::value)
+                        mine[a.body[static_cast<std::size_t>(id)]] += w;
+                };
+                for (std::size_t k = begin; k < end; ++k) {
+                    if (config.oneDimensional) {
+                        const auto& mi = materials[a.material[p.i[k]]];
+                        const auto& mj = materials[a.material[p.j[k]]];
+                        const double w =
+                            0.5 * (mi.response.energy(p.eps[k]) + mj.response.energy(p.eps[k]));
+                        s.elastic += w * p.area[k] * p.r0[k];
+                        book(p.i[k], w * p.area[k] * p.r0[k]);
+                        continue;
+                    }
+                    if (!p.active[k]) continue;
+                    if (k >= latticePairs_) { // a contact: what its overlap holds
+                        const double wi = contactHalfEnergy(k, p.i[k]);
+                        const double wj = contactHalfEnergy(k, p.j[k]);
+                        s.elastic += wi + wj;
+                        book(p.i[k], wi);
+                        book(p.j[k], wj);
+                        continue;
+                    }
+                    // Deviatoric and shear parts per side of a linked pair, (s^2 + tau^2)/4G over
+                    // the side's volume S q0 (the sides of an interior automaton add up to its
+                    // energy), and its hourglass part. An unlinked pair's s and tau are capped by
+                    // its contact law and do not measure stored energy.
+                    if (p.state[k] != PairState::Linked) continue;
+                    const double Gi = materials[a.material[p.i[k]]].shearModulus;
+                    const double Gj = materials[a.material[p.j[k]]].shearModulus;
+                    const double ei = p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi);
+                    const double ej = p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj);
+                    const double hg = hourglassSideEnergy(k);
+                    s.elastic += p.area[k] * (ei + ej);
+                    s.elastic += hg;
+                    // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that
+                    // of s on the -eps_v/3 part of its strain (the out-of-plane deviator of plane
+                    // strain) and that of tau over the arm's change from q0 (physics-notes.md).
+                    s.sidePath += p.pathI[k] + p.pathJ[k];
+                    book(p.i[k], p.area[k] * ei + 0.5 * hg + p.pathI[k]);
+                    book(p.j[k], p.area[k] * ej + 0.5 * hg + p.pathJ[k]);
+                }
+            });
+    };
+    const std::size_t np = bodies ? pairsPass(std::true_type{}) : pairsPass(std::false_type{});
     for (std::size_t b = 0; b < np; ++b) {
         elastic += blocks[b].elastic;
         sidePath += blocks[b].sidePath;
     }
+    if (bodies)
+        for (std::size_t blk = 0; blk < np; ++blk)
+            for (std::size_t b = 0; b < nBodies; ++b) bodies->elastic[b] += perBody[blk * slot + b];
     e.elastic = elastic;
     e.sidePath = sidePath;
     return e;
-}
-
-void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const {
-    const auto& a = automata;
-    const std::size_t bodies = std::max<std::size_t>(1, bodyNames.size());
-    kinetic.assign(bodies, 0.0);
-    elastic.assign(bodies, 0.0);
-    const double d = config.referenceSize;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        kinetic[a.body[k]] +=
-            0.5 * a.mass[k] *
-            (a.vx[k] * a.vx[k] + a.vy[k] * a.vy[k] + d * d / 8.0 * a.omega[k] * a.omega[k]);
-        if (!config.oneDimensional && config.manyBody)
-            elastic[a.body[k]] +=
-                a.volume0[k] * materials[a.material[k]].response.energy(a.epsV[k]);
-    }
-    if (config.oneDimensional) {
-        elastic[0] = energy().elastic;
-        return;
-    }
-    const auto& p = pairs;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!p.active[k] || p.state[k] != PairState::Linked) continue;
-        const double Gi = materials[a.material[p.i[k]]].shearModulus;
-        const double Gj = materials[a.material[p.j[k]]].shearModulus;
-        elastic[a.body[p.i[k]]] +=
-            p.area[k] * p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi) + p.pathI[k];
-        elastic[a.body[p.j[k]]] +=
-            p.area[k] * p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj) + p.pathJ[k];
-    }
-    // A contact's energy, each side's half to its body.
-    for (std::size_t k = latticePairs_; k < p.size(); ++k) {
-        if (!p.active[k]) continue;
-        elastic[a.body[p.i[k]]] += contactHalfEnergy(k, p.i[k]);
-        elastic[a.body[p.j[k]]] += contactHalfEnergy(k, p.j[k]);
-    }
 }
 
 // Each side's hourglass term hg = h K' r (r the residual of the fit) stores (S q0/2) h K' r^2 =

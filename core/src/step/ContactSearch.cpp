@@ -102,34 +102,67 @@ void Simulation::stageContactSearch() {
     const double cut = config.referenceSize + skin;
     if (cs.built && cs.maxMove2 < 0.25 * skin * skin) return;
     cs.built = true;
-    std::copy(a.x.begin(), a.x.end(), cs.xAtBuild.begin());
-    std::copy(a.y.begin(), a.y.end(), cs.yAtBuild.begin());
     cs.maxMove2 = 0.0;
-
-    const auto [xmin, xmax] = std::minmax_element(a.x.begin(), a.x.end());
-    const auto [ymin, ymax] = std::minmax_element(a.y.begin(), a.y.end());
-    if (contactGridUnusable(((*xmax - *xmin) / cut + 1.0) * ((*ymax - *ymin) / cut + 1.0))) return;
-    const Grid g{*xmin, *ymin, cut, static_cast<std::int64_t>((*xmax - *xmin) / cut) + 1,
-                 static_cast<std::int64_t>((*ymax - *ymin) / cut) + 1};
+    // The positions at this build and the box of the centres, in parallel (min and max do not
+    // depend on the order; the lists below are built serially, so the bits are those of one
+    // thread).
+    const std::size_t nb = step::forBlocks(
+        work_->bounds, n, [&](step::BoundsSums& s, std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                const double x = a.x[k], y = a.y[k];
+                cs.xAtBuild[k] = x;
+                cs.yAtBuild[k] = y;
+                if (!(std::isfinite(x) && std::isfinite(y))) {
+                    ++s.nonFinite;
+                    continue;
+                }
+                s.xmin = std::min(s.xmin, x);
+                s.xmax = std::max(s.xmax, x);
+                s.ymin = std::min(s.ymin, y);
+                s.ymax = std::max(s.ymax, y);
+            }
+        });
+    step::BoundsSums box;
+    for (std::size_t b = 0; b < nb; ++b) {
+        const step::BoundsSums& s = work_->bounds[b];
+        box.nonFinite += s.nonFinite;
+        box.xmin = std::min(box.xmin, s.xmin);
+        box.xmax = std::max(box.xmax, s.xmax);
+        box.ymin = std::min(box.ymin, s.ymin);
+        box.ymax = std::max(box.ymax, s.ymax);
+    }
+    if (box.nonFinite > 0) {
+        contactGridUnusable(0.0); // stops, naming the first non-finite centre
+        return;
+    }
+    if (contactGridUnusable(((box.xmax - box.xmin) / cut + 1.0) *
+                            ((box.ymax - box.ymin) / cut + 1.0)))
+        return;
+    const Grid g{box.xmin, box.ymin, cut,
+                 static_cast<std::int64_t>((box.xmax - box.xmin) / cut) + 1,
+                 static_cast<std::int64_t>((box.ymax - box.ymin) / cut) + 1};
     const auto cells = static_cast<std::size_t>(g.nx * g.ny);
     if (cs.cellHead.size() < cells) cs.cellHead.assign(cells + cells / 4, -1); // grows only
     // Every automaton in the grid (lists in increasing automaton order), the search from the
     // candidates only. Each automaton's cell and whether it is a candidate are kept for the
-    // search and the clean-up (scratch sized at initialise).
+    // search and the clean-up (scratch sized at initialise): found in parallel, linked serially.
+    const bool all = config.fullContactSearch;
+    step::forBlocks(work_->none, n, [&](step::NoSums&, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const auto [cx, cy] = g.cellOf(a.x[k], a.y[k]);
+            cs.cellOfAutomaton[k] = static_cast<std::size_t>(cy * g.nx + cx);
+            cs.candidateNow[k] =
+                all || cs.candidate[k] || a.epsV[k] < kCrushedStrain || a.epsP[k] > kCrushedPlastic;
+        }
+    });
     for (std::size_t k = n; k-- > 0;) {
-        const auto [cx, cy] = g.cellOf(a.x[k], a.y[k]);
-        const auto cell = static_cast<std::size_t>(cy * g.nx + cx);
-        cs.cellOfAutomaton[k] = cell;
+        const std::size_t cell = cs.cellOfAutomaton[k];
         cs.cellNext[k] = cs.cellHead[cell];
         cs.cellHead[cell] = static_cast<std::int32_t>(k);
     }
     cs.candidates.clear();
-    for (std::size_t k = 0; k < n; ++k) {
-        const bool candidate = config.fullContactSearch || cs.candidate[k] ||
-                               a.epsV[k] < kCrushedStrain || a.epsP[k] > kCrushedPlastic;
-        cs.candidateNow[k] = candidate;
-        if (candidate) cs.candidates.push_back(static_cast<std::int32_t>(k));
-    }
+    for (std::size_t k = 0; k < n; ++k)
+        if (cs.candidateNow[k]) cs.candidates.push_back(static_cast<std::int32_t>(k));
     // In parallel over contiguous runs of the candidates, one buffer per run, joined in order:
     // the list is the serial one for any number of threads.
     const std::size_t nc = cs.candidates.size();
@@ -218,35 +251,41 @@ void Simulation::rebuildContacts() {
     p.active.resize(total, 0);
     const double d = config.referenceSize;
     const double area = d / std::sqrt(3.0);
-    for (std::size_t c = 0; c < cs.freshI.size(); ++c) {
-        const std::size_t k = base + c;
-        const std::int32_t i = cs.freshI[c], j = cs.freshJ[c];
-        p.i[k] = i;
-        p.j[k] = j;
-        p.state[k] = PairState::Unlinked;
-        p.r0[k] = d;
-        p.area[k] = area;
-        p.q0i[k] = p.q0j[k] = 0.5 * d;
-        p.sigma[k] = p.tau[k] = p.slipRate[k] = 0.0;
-        p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
-        p.hgI[k] = p.hgJ[k] = 0.0;
-        if (cs.carried[c] >= 0) {
-            const auto o = static_cast<std::size_t>(cs.carried[c]) - base;
-            for (int f = 0; f < step::kCarriedArrays; ++f) (*kept[f])[k] = cs.oldContact[f][o];
-            p.active[k] = cs.oldActive[o];
-        } else { // a new contact, from the current geometry
-            const double dx = step::wrap(automata.x[j] - automata.x[i], config.periodicWidth);
-            const double dy = automata.y[j] - automata.y[i];
-            const double r = std::sqrt(dx * dx + dy * dy);
-            p.r[k] = r;
-            p.qi[k] = p.qj[k] = 0.5 * r;
-            p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-            p.active[k] = 0;
-            const double inv = 1.0 / r; // as the kinematics computes the axis
-            p.nx[k] = dx * inv;
-            p.ny[k] = dy * inv;
-        }
-    }
+    // Each contact's slot on its own (in parallel: a slot reads only its old contact's copy).
+    step::forBlocks(work_->none, cs.freshI.size(),
+                    [&](step::NoSums&, std::size_t c0, std::size_t c1) {
+                        for (std::size_t c = c0; c < c1; ++c) {
+                            const std::size_t k = base + c;
+                            const std::int32_t i = cs.freshI[c], j = cs.freshJ[c];
+                            p.i[k] = i;
+                            p.j[k] = j;
+                            p.state[k] = PairState::Unlinked;
+                            p.r0[k] = d;
+                            p.area[k] = area;
+                            p.q0i[k] = p.q0j[k] = 0.5 * d;
+                            p.sigma[k] = p.tau[k] = p.slipRate[k] = 0.0;
+                            p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
+                            p.hgI[k] = p.hgJ[k] = 0.0;
+                            if (cs.carried[c] >= 0) {
+                                const auto o = static_cast<std::size_t>(cs.carried[c]) - base;
+                                for (int f = 0; f < step::kCarriedArrays; ++f)
+                                    (*kept[f])[k] = cs.oldContact[f][o];
+                                p.active[k] = cs.oldActive[o];
+                            } else { // a new contact, from the current geometry
+                                const double dx =
+                                    step::wrap(automata.x[j] - automata.x[i], config.periodicWidth);
+                                const double dy = automata.y[j] - automata.y[i];
+                                const double r = std::sqrt(dx * dx + dy * dy);
+                                p.r[k] = r;
+                                p.qi[k] = p.qj[k] = 0.5 * r;
+                                p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
+                                p.active[k] = 0;
+                                const double inv = 1.0 / r; // as the kinematics computes the axis
+                                p.nx[k] = dx * inv;
+                                p.ny[k] = dy * inv;
+                            }
+                        }
+                    });
 }
 
 } // namespace mca

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -185,6 +186,11 @@ struct alignas(64) ForceSums {
 struct alignas(64) EnergySums { // Simulation::energy(), J (scale: sum m c0^2, J)
     double kinetic = 0.0, verlet = 0.0, elastic = 0.0, sidePath = 0.0, scale = 0.0;
 };
+struct alignas(64) BoundsSums { // the contact search's box of the finite centres, m
+    double xmin = std::numeric_limits<double>::infinity(), ymin = xmin;
+    double xmax = -std::numeric_limits<double>::infinity(), ymax = xmax;
+    std::int64_t nonFinite = 0; // automata with a non-finite centre
+};
 struct alignas(64) KickSums {
     double edgeWork = 0.0;      // removed at damped and absorbing edges, J
     std::int64_t nonFinite = 0; // automata with a non-finite or runaway velocity
@@ -222,6 +228,7 @@ struct Simulation::Work {
     std::vector<step::ReturnSums> plastic;
     std::vector<step::ForceSums> forces;
     std::vector<step::KickSums> kick;
+    std::vector<step::BoundsSums> bounds; // the contact search's box
     std::vector<step::EnergySums> energy; // Simulation::energy(), outside the stages
     std::vector<double> energyBodies;     // energy(&bodies): per block, 3 sums per body
     std::vector<double> impedance;        // per material: rho0 c_s, Pa s/m (the slip dashpot)
@@ -244,6 +251,7 @@ struct Simulation::Work {
         plastic.resize(nb);
         forces.resize(nb);
         kick.resize(nb);
+        bounds.resize(nb);
         energy.resize(nb);
     }
 };

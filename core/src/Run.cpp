@@ -494,13 +494,25 @@ RunReport runScene(const SceneDesc& scene, const RunOptions& options) {
     std::vector<std::int32_t> brokeNow;
     auto noteBroken = [&]() {
         if (!output || sim->brokenPairs() == brokenSoFar) return;
+        const auto count = static_cast<std::size_t>(sim->brokenPairs() - brokenSoFar);
         brokenSoFar = sim->brokenPairs();
         brokeNow.clear();
-        for (std::size_t k = 0; k < latticePairs; ++k)
-            if (!knownBroken[k] && sim->pairs.state[k] == PairState::Unlinked) {
-                knownBroken[k] = 1;
-                brokeNow.push_back(static_cast<std::int32_t>(k));
-            }
+        // The step's own list where it holds every new break (always, after each step); a scan
+        // of all lattice pairs otherwise. In pair order either way.
+        const std::vector<std::int32_t>& inStep = sim->brokenInStep();
+        if (inStep.size() == count) {
+            for (const std::int32_t k : inStep)
+                if (!knownBroken[static_cast<std::size_t>(k)]) {
+                    knownBroken[static_cast<std::size_t>(k)] = 1;
+                    brokeNow.push_back(k);
+                }
+        } else {
+            for (std::size_t k = 0; k < latticePairs; ++k)
+                if (!knownBroken[k] && sim->pairs.state[k] == PairState::Unlinked) {
+                    knownBroken[k] = 1;
+                    brokeNow.push_back(static_cast<std::int32_t>(k));
+                }
+        }
         if (brokeNow.empty()) return;
         output->broken(brokeNow, sim->steps(), sim->time());
         brokenEvents += static_cast<std::int64_t>(brokeNow.size());

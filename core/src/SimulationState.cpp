@@ -50,7 +50,7 @@ void visitEnergyBalance(StateArchive& ar, EnergyBalance& e) {
 
 void Simulation::visitState(StateArchive& ar) {
     // Added a member to Work (step/Work.hpp)? List it below (under "work"), then update this.
-    static_assert(sizeof(Work) == 1352, "Simulation::Work changed: list the new member here");
+    static_assert(sizeof(Work) == 1376, "Simulation::Work changed: list the new member here");
     // Added a member to Simulation itself? List it under "simulation" below, then update this.
     static_assert(sizeof(Simulation) == 2344, "Simulation changed: list the new member here");
     static_assert(sizeof(step::ContactSearchState) == 592, "ContactSearchState changed: list it");

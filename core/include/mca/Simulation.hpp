@@ -189,6 +189,9 @@ public:
     void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;
     // Number of linked pairs switched to unlinked so far.
     std::int64_t brokenPairs() const { return brokenPairs_; }
+    // The lattice pairs that broke in the last step, in increasing order (step/PairForces2D.cpp):
+    // what a results file records without a scan of all pairs.
+    const std::vector<std::int32_t>& brokenInStep() const;
     // Radial returns so far whose booked dissipation was negative beyond round-off, and the most
     // negative of them relative to Omega0 sigma_Y^2 / 2G (plastic dissipation >= 0 per automaton).
     std::int64_t negativeReturns() const { return negativeReturns_; }

@@ -111,6 +111,8 @@ void Simulation::reserveScratch() {
     cs.cellOfAutomaton.assign(n, 0);
     cs.candidateNow.assign(n, 0);
     work_->brokeNow.assign(latticePairs_, 0);
+    work_->brokenList.clear();
+    work_->brokenList.reserve(latticePairs_);
     work_->reserveBlocks(latticePairs_ + contactReserve);
 }
 

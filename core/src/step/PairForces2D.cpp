@@ -216,6 +216,7 @@ inline void assemble(const step::PairView& p, std::size_t k, double sigma, doubl
 void Simulation::stagePairForces2D() {
     const std::size_t lattice = latticePairs_;
     if (work_->brokeNow.size() < lattice) work_->brokeNow.assign(lattice, 0);
+    work_->brokenList.clear();
     const ForceParams c{config.friction,
                         config.viscosity.shear,
                         dt_,
@@ -247,6 +248,10 @@ void Simulation::stagePairForces2D() {
     viscousPower_ += dash;
 }
 
+const std::vector<std::int32_t>& Simulation::brokenInStep() const {
+    return work_->brokenList;
+}
+
 // The automaton side of the pairs of block b that broke in this step, in pair order: the counts,
 // the contact candidates (both automata and their lattice neighbours), and the volume offset of a
 // pair that broke open (it fades out in stageAutomatonVolume).
@@ -259,6 +264,7 @@ void Simulation::noteBrokenPairs(std::size_t b) {
     for (std::size_t k = b * step::kBlock; k < end; ++k) {
         if (!work_->brokeNow[k]) continue;
         work_->brokeNow[k] = 0;
+        work_->brokenList.push_back(static_cast<std::int32_t>(k));
         ++brokenPairs_;
         ++a.broken[p.i[k]];
         ++a.broken[p.j[k]];

@@ -234,6 +234,7 @@ struct Simulation::Work {
     std::vector<double> impedance;        // per material: rho0 c_s, Pa s/m (the slip dashpot)
     std::vector<double> shear;            // per automaton: its material's G, Pa (the pair passes)
     std::vector<std::uint8_t> brokeNow;   // lattice pairs that broke in this step's force pass
+    std::vector<std::int32_t> brokenList; // the same, in pair order (Simulation::brokenInStep)
     // Per lattice pair: its direction in the reference state (from x0, y0), for the reference
     // share of the mean stress in each automaton's stress tensor (step/AutomatonStress.cpp).
     std::vector<double> n0x, n0y;

@@ -32,7 +32,7 @@ constexpr int kDeflate = 4;
 // the shipped penetration's last frame kept 70-81 % of position, velocity, pressure, von Mises and
 // plastic strain (float32 of the full state compresses little) at 13 ms a frame on the writer
 // thread, which takes that time from the solver's threads on a machine without a free core
-// (docs/performance.md "Session 10"); damage kept 8 % at 0.2 ms.
+// (docs/performance.md "Results and checkpoints"); damage kept 8 % at 0.2 ms.
 int frameDeflate(const std::string& field) {
     return field == "damage" ? 1 : 0;
 }

@@ -89,6 +89,7 @@ private slots:
     void spacedArmourAndObliquity();
     void absorbingEdgesReflectLess();
     void energiesByBodyAddUp();
+    void brokenInStepIsTheStepsBreaks();
     void dampedEdgesAtARate();
     void stopsWhenDecided();
     void summaryHasTateEstimate();
@@ -408,6 +409,36 @@ void tst_Penetration::energiesByBodyAddUp() {
         QCOMPARE(std::memcmp(&one.kinetic[k], &three.kinetic[k], sizeof(double)), 0);
         QCOMPARE(std::memcmp(&one.elastic[k], &three.elastic[k], sizeof(double)), 0);
     }
+}
+
+// Simulation::brokenInStep, from which a run records results.h5's broken events, against a scan of
+// the lattice pairs after every step: exactly the pairs that turned unlinked in that step, in pair
+// order, on the coarse penetration to 8 us (hundreds of breaks).
+void tst_Penetration::brokenInStepIsTheStepsBreaks() {
+    SceneDesc s = smallPenetration(true, 1);
+    auto sim = buildSimulation(s);
+    const auto& p = sim->pairs;
+    const std::size_t lattice = p.size() - sim->contactPairs();
+    std::vector<std::uint8_t> known(lattice);
+    for (std::size_t k = 0; k < lattice; ++k) known[k] = p.state[k] == PairState::Unlinked;
+    std::size_t events = 0;
+    std::vector<std::int32_t> scan;
+    while (sim->time() < 8e-6 && !sim->stopped()) {
+        sim->step();
+        scan.clear();
+        for (std::size_t k = 0; k < lattice; ++k)
+            if (!known[k] && p.state[k] == PairState::Unlinked) {
+                known[k] = 1;
+                scan.push_back(static_cast<std::int32_t>(k));
+            }
+        QVERIFY2(sim->brokenInStep() == scan, qPrintable(QString("step %1: %2 listed, %3 found")
+                                                             .arg(sim->steps())
+                                                             .arg(sim->brokenInStep().size())
+                                                             .arg(scan.size())));
+        events += scan.size();
+    }
+    QVERIFY(!sim->stopped());
+    QVERIFY2(events > 100, qPrintable(QString("%1 breaks").arg(events)));
 }
 
 // Issue 15, defect 5: the damped edge removes V_x at a rate per second, not a share per step, so

@@ -4,7 +4,8 @@
 // open() checks the file (mca::results::ResultsReader: ours, of this version, whole) and reads the
 // static data, the frames' times and the history; frame(k) fills a Snapshot (positions, radius and
 // every field of the view) from frame k. Reads happen on the calling (GUI) thread: a frame of the
-// shipped penetration is a few MB read and inflated, a few milliseconds (docs/performance.md).
+// shipped penetration is under a MB read (stored uncompressed but for damage), a few milliseconds
+// (docs/performance.md "Results and checkpoints").
 #pragma once
 
 #include "mca/Snapshot.hpp"

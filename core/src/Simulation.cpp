@@ -28,9 +28,12 @@ std::string Instability::message() const {
 
 void Simulation::initialise() {
     driven_.clear();
-    for (std::size_t k = 0; k < automata.size(); ++k)
+    work_->bodyCount = std::max<std::size_t>(1, bodyNames.size());
+    for (std::size_t k = 0; k < automata.size(); ++k) {
         if (automata.boundary[k] == Boundary::Driven)
             driven_.push_back(static_cast<std::int32_t>(k));
+        work_->bodyCount = std::max<std::size_t>(work_->bodyCount, automata.body[k] + 1u);
+    }
     if (config.oneDimensional) {
         // Forces at t = 0 from the initial positions; the rates are zero.
         for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -50,7 +50,7 @@ void visitEnergyBalance(StateArchive& ar, EnergyBalance& e) {
 
 void Simulation::visitState(StateArchive& ar) {
     // Added a member to Work (step/Work.hpp)? List it below (under "work"), then update this.
-    static_assert(sizeof(Work) == 1376, "Simulation::Work changed: list the new member here");
+    static_assert(sizeof(Work) == 1384, "Simulation::Work changed: list the new member here");
     // Added a member to Simulation itself? List it under "simulation" below, then update this.
     static_assert(sizeof(Simulation) == 2344, "Simulation changed: list the new member here");
     static_assert(sizeof(step::ContactSearchState) == 592, "ContactSearchState changed: list it");
@@ -170,8 +170,9 @@ void Simulation::visitState(StateArchive& ar) {
         ar("n0y", w.n0y);
         ar("shift", w.shift);
     }
-    // The blocks' sums start from their defaults in every pass (step::forBlocks), and so do
-    // energyBodies' per-block slots in energy(): not state.
+    // The blocks' sums (bounds included) start from their defaults in every pass
+    // (step::forBlocks), energyBodies' per-block slots in every energy(), and brokenList in every
+    // force pass: not state.
     if (!ar.saving()) instability_.reset();
 }
 

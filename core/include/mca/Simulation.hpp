@@ -264,8 +264,8 @@ private:
     double drivenPower() const; // power done on the system by the driven automata, W
     // energy(), with Verlet's kinetic term dt^2/8 sum F^2/m (+ torques) and sum m c0^2, J.
     EnergyBalance energyParts(double& verlet, double& scale, BodyEnergies* bodies = nullptr) const;
-    // Strain energy of the hourglass control in pair k's sides, (S q0/2) hg^2/(h K'), J.
-    double hourglassSideEnergy(std::size_t k) const;
+    // Strain energy of the hourglass control in pair k's sides i and j, (S q0/2) hg^2/(h K'), J.
+    void hourglassSideEnergies(std::size_t k, double& i, double& j) const;
     double contactHalfEnergy(std::size_t k,
                              std::int32_t id) const; // side id's half of contact k, J
 

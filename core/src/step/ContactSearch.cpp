@@ -101,6 +101,7 @@ void Simulation::stageContactSearch() {
     const double skin = config.contactSkin * config.referenceSize;
     const double cut = config.referenceSize + skin;
     if (cs.built && cs.maxMove2 < 0.25 * skin * skin) return;
+    if (n == 0) return; // nothing to search (no builder makes an empty scene)
     cs.built = true;
     cs.maxMove2 = 0.0;
     // The positions at this build and the box of the centres, in parallel (min and max do not

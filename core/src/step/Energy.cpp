@@ -43,8 +43,9 @@ EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergie
     const double d = config.referenceSize;
     const bool volumetric = !config.oneDimensional && config.manyBody;
     std::vector<step::EnergySums>& blocks = work_->energy;
-    // Per block and body: kinetic, Verlet's term, stored energy (3 x nBodies doubles a block).
-    const std::size_t nBodies = bodies ? std::max<std::size_t>(1, bodyNames.size()) : 0;
+    // Per block and body: kinetic, Verlet's term, stored energy (3 x nBodies doubles a block),
+    // bodies counted from the automata (initialise()), not from bodyNames.
+    const std::size_t nBodies = bodies ? work_->bodyCount : 0;
     const std::size_t slot = 3 * nBodies;
     if (bodies) {
         const std::size_t nb = (std::max(a.size(), p.size()) + step::kBlock - 1) / step::kBlock;
@@ -64,8 +65,8 @@ EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergie
                     const double ver = a.fx[k] * a.fx[k] * a.invMassX[k] +
                                        a.fy[k] * a.fy[k] * a.invMassY[k] +
                                        a.torque[k] * a.torque[k] * a.invInertia[k];
-                    s.kinetic += kin; // J = m d^2/8
-                    s.kinetic += rot;
+                    s.kinetic += kin;
+                    s.kinetic += rot; // J = m d^2/8
                     s.verlet += ver;
                     const MaterialModel& m = materials[a.material[k]];
                     s.scale += a.mass[k] * m.c0 * m.c0;
@@ -146,15 +147,17 @@ EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergie
                     const double Gj = materials[a.material[p.j[k]]].shearModulus;
                     const double ei = p.q0i[k] * sideEnergyDensity(p.sI[k], p.tauI[k], Gi);
                     const double ej = p.q0j[k] * sideEnergyDensity(p.sJ[k], p.tauJ[k], Gj);
-                    const double hg = hourglassSideEnergy(k);
+                    double hgI = 0.0, hgJ = 0.0;
+                    hourglassSideEnergies(k, hgI, hgJ);
+                    const double hg = 0.0 + hgI + hgJ; // as laws::hourglassPairEnergy adds them
                     s.elastic += p.area[k] * (ei + ej);
                     s.elastic += hg;
                     // What (s^2 + tau^2)/4G over S q0 leaves out of the work done on the side: that
                     // of s on the -eps_v/3 part of its strain (the out-of-plane deviator of plane
                     // strain) and that of tau over the arm's change from q0 (physics-notes.md).
                     s.sidePath += p.pathI[k] + p.pathJ[k];
-                    book(p.i[k], p.area[k] * ei + 0.5 * hg + p.pathI[k]);
-                    book(p.j[k], p.area[k] * ej + 0.5 * hg + p.pathJ[k]);
+                    book(p.i[k], p.area[k] * ei + hgI + p.pathI[k]);
+                    book(p.j[k], p.area[k] * ej + hgJ + p.pathJ[k]);
                 }
             });
     };
@@ -175,15 +178,17 @@ EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergie
 // (S q0/2) hg^2/(h K'): for a fixed K' and pair direction the side force is its gradient, so it is
 // elastic energy like the pair springs' (without it the long run of issue 6 lost up to 6e-4 of its
 // energy whenever the pulse deformed the lattice non-affinely).
-double Simulation::hourglassSideEnergy(std::size_t k) const {
+void Simulation::hourglassSideEnergies(std::size_t k, double& i, double& j) const {
     const auto& p = pairs;
     const auto& a = automata;
     const double h = config.hourglass;
+    i = j = 0.0;
     if (!(h > 0.0) || config.oneDimensional || !p.active[k] || p.state[k] != PairState::Linked)
-        return 0.0;
-    return laws::hourglassPairEnergy(h, p.area[k], p.q0i[k], p.q0j[k], p.hgI[k], p.hgJ[k],
-                                     a.tangentK[static_cast<std::size_t>(p.i[k])],
-                                     a.tangentK[static_cast<std::size_t>(p.j[k])]);
+        return;
+    i = laws::hourglassEnergy(p.area[k], p.q0i[k], p.hgI[k],
+                              h * a.tangentK[static_cast<std::size_t>(p.i[k])]);
+    j = laws::hourglassEnergy(p.area[k], p.q0j[k], p.hgJ[k],
+                              h * a.tangentK[static_cast<std::size_t>(p.j[k])]);
 }
 
 // What contact k holds is S r0 times the mean of its two materials' contact energy densities at

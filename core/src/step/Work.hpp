@@ -231,6 +231,7 @@ struct Simulation::Work {
     std::vector<step::BoundsSums> bounds; // the contact search's box
     std::vector<step::EnergySums> energy; // Simulation::energy(), outside the stages
     std::vector<double> energyBodies;     // energy(&bodies): per block, 3 sums per body
+    std::size_t bodyCount = 1;            // 1 + the largest Automata::body (initialise())
     std::vector<double> impedance;        // per material: rho0 c_s, Pa s/m (the slip dashpot)
     std::vector<double> shear;            // per automaton: its material's G, Pa (the pair passes)
     std::vector<std::uint8_t> brokeNow;   // lattice pairs that broke in this step's force pass

@@ -21,9 +21,9 @@ QList<SceneTypeUi> makeTypes() {
     const QStringList energyNames{"Kinetic", "Elastic", "Dissipated", "Work done by the boundary"};
     const PlotSpec chainEnergies{"Energies",    "time_s", energyColumns, "Time (\u00b5s)",
                                  "Energy (MJ)", 1e6,      1e-6,          energyNames};
-    const PlotSpec energies{
-        "Energies", "time_s", energyColumns, "Time (\u00b5s)", "Energy per metre of depth (MJ/m)",
-        1e6,        1e-6,     energyNames};
+    // "(MJ/m)": per metre of depth; a longer title is cut off at the plot dock's default height.
+    const PlotSpec energies{"Energies",      "time_s", energyColumns, "Time (\u00b5s)",
+                            "Energy (MJ/m)", 1e6,      1e-6,          energyNames};
     const FieldSpec size{"solver.automaton_size", "Automaton size", K::Number, "mm", 1e3, {}};
     const FieldSpec endTime{"solver.end_time", "End time", K::Number, "\u00b5s", 1e6, {}};
     const FieldSpec plasticity{"solver.plasticity", "Plasticity", K::Boolean, "", 1.0, {}};

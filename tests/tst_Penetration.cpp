@@ -339,13 +339,13 @@ void tst_Penetration::absorbingEdgesReflectLess() {
             a.vx[k] = 10.0 * x * std::exp(-x * x);
         }
         sim->initialise();
-        std::vector<double> ke, el;
-        sim->energyByBody(ke, el);
-        initial = ke[0] + el[0];
+        BodyEnergies b;
+        sim->energy(&b);
+        initial = b.kinetic[0] + b.elastic[0];
         const double cl = 5885.0, tEnd = 3.0 * 0.03 / cl; // three times to the edges
         while (sim->time() < tEnd && !sim->stopped()) sim->step();
-        sim->energyByBody(ke, el);
-        return ke[0] + el[0];
+        sim->energy(&b);
+        return b.kinetic[0] + b.elastic[0];
     };
     double e0Free, e0Abs;
     const double freeEdges = plateEnergy(EdgeDesc::Kind::Free, e0Free);

@@ -185,8 +185,6 @@ public:
     // Whether the step needs the homogenised deviator: the radial return, or the Drucker-Prager
     // fracture criterion (which reads the von Mises stress).
     bool needsDeviator() const;
-    // Kinetic and elastic energy per body (indexed by Automata::body), J: energy(&bodies).
-    void energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const;
     // Number of linked pairs switched to unlinked so far.
     std::int64_t brokenPairs() const { return brokenPairs_; }
     // The lattice pairs that broke in the last step, in increasing order (step/PairForces2D.cpp):

@@ -253,39 +253,38 @@ void Simulation::rebuildContacts() {
     const double d = config.referenceSize;
     const double area = d / std::sqrt(3.0);
     // Each contact's slot on its own (in parallel: a slot reads only its old contact's copy).
+    auto fill = [&](std::size_t c) {
+        const std::size_t k = base + c;
+        const std::int32_t i = cs.freshI[c], j = cs.freshJ[c];
+        p.i[k] = i;
+        p.j[k] = j;
+        p.state[k] = PairState::Unlinked;
+        p.r0[k] = d;
+        p.area[k] = area;
+        p.q0i[k] = p.q0j[k] = 0.5 * d;
+        p.sigma[k] = p.tau[k] = p.slipRate[k] = 0.0;
+        p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
+        p.hgI[k] = p.hgJ[k] = 0.0;
+        if (cs.carried[c] >= 0) {
+            const auto o = static_cast<std::size_t>(cs.carried[c]) - base;
+            for (int f = 0; f < step::kCarriedArrays; ++f) (*kept[f])[k] = cs.oldContact[f][o];
+            p.active[k] = cs.oldActive[o];
+        } else { // a new contact, from the current geometry
+            const double dx = step::wrap(automata.x[j] - automata.x[i], config.periodicWidth);
+            const double dy = automata.y[j] - automata.y[i];
+            const double r = std::sqrt(dx * dx + dy * dy);
+            p.r[k] = r;
+            p.qi[k] = p.qj[k] = 0.5 * r;
+            p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
+            p.active[k] = 0;
+            const double inv = 1.0 / r; // as the kinematics computes the axis
+            p.nx[k] = dx * inv;
+            p.ny[k] = dy * inv;
+        }
+    };
     step::forBlocks(work_->none, cs.freshI.size(),
                     [&](step::NoSums&, std::size_t c0, std::size_t c1) {
-                        for (std::size_t c = c0; c < c1; ++c) {
-                            const std::size_t k = base + c;
-                            const std::int32_t i = cs.freshI[c], j = cs.freshJ[c];
-                            p.i[k] = i;
-                            p.j[k] = j;
-                            p.state[k] = PairState::Unlinked;
-                            p.r0[k] = d;
-                            p.area[k] = area;
-                            p.q0i[k] = p.q0j[k] = 0.5 * d;
-                            p.sigma[k] = p.tau[k] = p.slipRate[k] = 0.0;
-                            p.dEpsI[k] = p.dEpsJ[k] = p.dGamI[k] = p.dGamJ[k] = 0.0;
-                            p.hgI[k] = p.hgJ[k] = 0.0;
-                            if (cs.carried[c] >= 0) {
-                                const auto o = static_cast<std::size_t>(cs.carried[c]) - base;
-                                for (int f = 0; f < step::kCarriedArrays; ++f)
-                                    (*kept[f])[k] = cs.oldContact[f][o];
-                                p.active[k] = cs.oldActive[o];
-                            } else { // a new contact, from the current geometry
-                                const double dx =
-                                    step::wrap(automata.x[j] - automata.x[i], config.periodicWidth);
-                                const double dy = automata.y[j] - automata.y[i];
-                                const double r = std::sqrt(dx * dx + dy * dy);
-                                p.r[k] = r;
-                                p.qi[k] = p.qj[k] = 0.5 * r;
-                                p.sI[k] = p.sJ[k] = p.tauI[k] = p.tauJ[k] = 0.0;
-                                p.active[k] = 0;
-                                const double inv = 1.0 / r; // as the kinematics computes the axis
-                                p.nx[k] = dx * inv;
-                                p.ny[k] = dy * inv;
-                            }
-                        }
+                        for (std::size_t c = c0; c < c1; ++c) fill(c);
                     });
 }
 

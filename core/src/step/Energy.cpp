@@ -29,13 +29,6 @@ EnergyBalance Simulation::energy(BodyEnergies* bodies) const {
     return energyParts(verlet, scale, bodies);
 }
 
-void Simulation::energyByBody(std::vector<double>& kinetic, std::vector<double>& elastic) const {
-    BodyEnergies b;
-    energy(&b);
-    kinetic = std::move(b.kinetic);
-    elastic = std::move(b.elastic);
-}
-
 EnergyBalance Simulation::energyParts(double& verlet, double& scale, BodyEnergies* bodies) const {
     EnergyBalance e = ledger_;
     const auto& a = automata;
